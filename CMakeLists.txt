@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.22)
+project(rockdem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ROCKDEM_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(ROCKDEM_TESTS "Build the test suite" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "rockdem needs a parallel (MPI) HDF5: apt-get install libhdf5-openmpi-dev")
+endif()
+find_package(METIS REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(rockdem_warnings INTERFACE)
+target_compile_options(rockdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(ROCKDEM_SANITIZE)
+  target_compile_options(rockdem_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(rockdem_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(ROCKDEM_NATIVE)
+  target_compile_options(rockdem_warnings INTERFACE -march=native)
+endif()
+
+# Version string baked into every output file.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE ROCKDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ROCKDEM_GIT)
+  set(ROCKDEM_GIT "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rockdem_version.hpp @ONLY)
+
+# core/: physics on rank-local arrays. No MPI, no HDF5.
+file(GLOB ROCKDEM_CORE_SRC CONFIGURE_DEPENDS core/*.cpp)
+add_library(rockdem_core STATIC ${ROCKDEM_CORE_SRC})
+target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(rockdem_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE rockdem_warnings)
+
+# parallel/: decomposition (METIS), halos, migration, reductions.
+file(GLOB ROCKDEM_PARALLEL_SRC CONFIGURE_DEPENDS parallel/*.cpp)
+add_library(rockdem_parallel STATIC ${ROCKDEM_PARALLEL_SRC})
+target_link_libraries(rockdem_parallel PUBLIC rockdem_core MPI::MPI_C PRIVATE METIS::METIS rockdem_warnings)
+# Use the C API only: keep the deprecated MPI C++ bindings out of every translation unit.
+target_compile_definitions(rockdem_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+
+# io/: configuration, logging, CSV, HDF5/XDMF.
+file(GLOB ROCKDEM_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
+add_library(rockdem_io STATIC ${ROCKDEM_IO_SRC})
+target_include_directories(rockdem_io PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} rockdem_warnings)
+
+# scenarios/: the experiments and the command line.
+file(GLOB ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)
+list(REMOVE_ITEM ROCKDEM_SCEN_SRC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/main.cpp)
+add_library(rockdem_scenarios STATIC ${ROCKDEM_SCEN_SRC})
+target_link_libraries(rockdem_scenarios PUBLIC rockdem_io PRIVATE rockdem_warnings)
+
+add_executable(rockdem scenarios/main.cpp)
+target_link_libraries(rockdem PRIVATE rockdem_scenarios CLI11::CLI11 rockdem_warnings)
+
+if(ROCKDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+// The shared loops that evaluate the contact law over the pair lists and
+// accumulate forces and torques (physics.md §3.6). The law itself lives in
+// linear_contact.hpp; these loops own geometry and bookkeeping only.
+#include <span>
+#include <vector>
+
+#include "core/contact_lists.hpp"
+#include "core/linear_contact.hpp"
+#include "core/particles.hpp"
+#include "core/walls.hpp"
+
+namespace rockdem {
+
+// Rank-local load on one wall from this rank's contacts (summed over ranks by parallel/).
+struct WallLoad {
+  Vec3 force = Vec3::Zero();  // force exerted by particles on the wall [N]
+  double normal = 0.0;        // sum of contact normal forces [N]
+  double stiffness = 0.0;     // sum of kn over touching contacts [N/m]
+  long contacts = 0;
+};
+
+// Rank-local statistics of one force evaluation.
+struct ContactTally {
+  long touching = 0;         // ball-ball pairs with overlap > 0
+  double normal_sum = 0.0;   // sum of |contact force| over ball-ball contacts [N]
+};
+
+// Ball-ball forces. Accumulates into p.f, p.t of both ends (ghost ends are reduced later).
+ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
+                                 double dt);
+
+// Ball-wall forces for owned particles; loads has one entry per wall.
+void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,
+                         const LinearContactParams& law, double dt, std::vector<WallLoad>& loads);
+
+}  // namespace rockdem

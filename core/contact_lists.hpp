@@ -1,0 +1,44 @@
+#pragma once
+// Candidate contacts found at a neighbour build, with their history.
+//
+// Ownership rule (the one rule, see ARCHITECTURE.md): a ball-ball pair is listed, and
+// its forces computed, by the rank that owns the particle with the lower global id;
+// the pair is stored as (i, j) with gid[i] < gid[j] and i owned, in CSR form over i.
+// A ball-wall pair belongs to the particle's owner. Forces on ghost partners are
+// summed back to their owners by the reverse halo update.
+#include <cstdint>
+#include <vector>
+
+#include "core/contact_state.hpp"
+
+namespace rockdem {
+
+struct PairList {
+  std::vector<std::uint32_t> offset;  // size n_owned + 1
+  std::vector<std::uint32_t> j;       // partner local index (owned or ghost)
+  std::vector<double> kn, ks;         // stiffnesses fixed at build [N/m]
+  std::vector<ContactState> state;
+  std::size_t size() const { return j.size(); }
+};
+
+struct WallPairList {
+  std::vector<std::uint32_t> offset;  // size n_owned + 1
+  std::vector<std::uint16_t> wall;
+  std::vector<double> kn, ks;
+  std::vector<ContactState> state;
+  std::size_t size() const { return wall.size(); }
+};
+
+// Per-owned-particle contact history in CSR form. It is extracted from the lists
+// before migration, travels with its particle, and is re-attached after the build.
+struct ContactHistory {
+  std::vector<std::uint32_t> offset;  // size n_owned + 1
+  std::vector<PartnerHistory> entries;
+  void clear(std::size_t n_owned) {
+    offset.assign(n_owned + 1, 0);
+    entries.clear();
+  }
+  std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+};
+
+}  // namespace rockdem

@@ -1,0 +1,37 @@
+#include "core/timestep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rockdem {
+
+double critical_timestep(const ParticleStore& p, const PairList& pl, const WallPairList& wl) {
+  const std::size_t n = p.size();
+  std::vector<double> ktran(n, 0.0), krot(n, 0.0);
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) {
+      const std::uint32_t j = pl.j[k];
+      const double kt = std::max(pl.kn[k], pl.ks[k]);
+      ktran[i] += kt;
+      ktran[j] += kt;
+      krot[i] += pl.ks[k] * p.r[i] * p.r[i];
+      krot[j] += pl.ks[k] * p.r[j] * p.r[j];
+    }
+    for (std::uint32_t k = wl.offset[i]; k < wl.offset[i + 1]; ++k) {
+      ktran[i] += std::max(wl.kn[k], wl.ks[k]);
+      krot[i] += wl.ks[k] * p.r[i] * p.r[i];
+    }
+  }
+  // Ghost entries hold only this rank's share; the owner's own estimate covers the rest,
+  // and every pair is seen by the owner of its lower-gid end, so the min over ranks of
+  // owned estimates is what matters. Ghost sums are a lower bound: include them too.
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ktran[i] > 0.0) dt = std::min(dt, std::sqrt(p.m[i] / ktran[i]));
+    if (krot[i] > 0.0) dt = std::min(dt, std::sqrt(p.inertia[i] / krot[i]));
+  }
+  return dt;
+}
+
+}  // namespace rockdem

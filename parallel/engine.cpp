@@ -1,0 +1,186 @@
+#include "parallel/engine.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/neighbor_build.hpp"
+#include "core/timestep.hpp"
+#include "parallel/migrate.hpp"
+
+namespace rockdem {
+
+Engine::Engine(const Comm& comm, EngineSettings s) : comm_(comm), s_(std::move(s)) {}
+
+void Engine::initialize() {
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
+  rmax = comm_.max(rmax);
+  halo_ = 2.0 * rmax + s_.skin;
+  decomp_.setup(s_.domain, halo_, comm_);
+  const long before = comm_.sum(static_cast<long>(p_.n_owned));
+  hist_.clear(p_.n_owned);
+  migrate(p_, hist_, decomp_, comm_);  // to the owners of the uniform partition
+  repartition();
+  const long after = comm_.sum(static_cast<long>(p_.n_owned));
+  if (before != after)
+    throw std::runtime_error(fmt::format("particle count changed in initial distribution: {} -> {}", before, after));
+  initialized_ = true;
+  rebuild();
+}
+
+void Engine::repartition() {
+  p_.clear_ghosts();
+  const auto w = decomp_.count_weights(p_.x, p_.n_owned, comm_);
+  const long before = comm_.sum(static_cast<long>(p_.n_owned));
+  decomp_.partition(w, comm_);
+  counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+  const long after = comm_.sum(static_cast<long>(p_.n_owned));
+  if (before != after)
+    throw std::runtime_error(fmt::format("particle count changed in repartition: {} -> {}", before, after));
+  ++counters_.repartitions;
+  rebuild_requested_ = true;
+}
+
+void Engine::maybe_rebalance() {
+  if (comm_.size == 1 || s_.rebalance_every <= 0) return;
+  if (counters_.rebuilds % s_.rebalance_every != 0) return;
+  const double n = static_cast<double>(p_.n_owned);
+  const double avg = comm_.sum(n) / comm_.size;
+  const double mx = comm_.max(n);
+  if (avg > 0.0 && mx / avg > s_.rebalance_threshold) repartition();
+}
+
+void Engine::rebuild() {
+  timers_.next(Phase::kNeigh);
+  // Lists built on the current particle arrays hold the newest history; otherwise (first
+  // build, restart) hist_ already holds it.
+  if (lists_valid_) extract_history(p_, pairs_, wpairs_, hist_);
+  p_.clear_ghosts();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
+  rmax = comm_.max(rmax);
+  halo_ = 2.0 * rmax + s_.skin;
+  if (halo_ > decomp_.cell_size() * (1.0 + 1e-12)) {
+    // Radii grew past what the cell grid was sized for: new grid, new partition.
+    decomp_.setup(s_.domain, halo_, comm_);
+    counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+    repartition();
+  } else {
+    maybe_rebalance();
+  }
+  timers_.next(Phase::kComm);
+  counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+  timers_.next(Phase::kNeigh);
+  sort_owned_by_cell(p_, hist_, decomp_);
+  timers_.next(Phase::kComm);
+  halo_plan_.build(p_, decomp_, halo_, comm_);
+  timers_.next(Phase::kNeigh);
+  for (std::size_t i = 0; i < p_.n_owned; ++i) p_.x_build[i] = p_.x[i];
+  build_pair_list(p_, s_.skin, s_.contact, hist_, pairs_);
+  build_wall_list(p_, s_.skin, walls_, s_.contact, hist_, wpairs_);
+  if (s_.dt > 0.0) {
+    dt_ = s_.dt;
+  } else {
+    const double crit = comm_.min(critical_timestep(p_, pairs_, wpairs_));
+    dt_ = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
+  }
+  ++counters_.rebuilds;
+  lists_valid_ = true;
+  rebuild_requested_ = false;
+  max_disp2_ = 0.0;
+}
+
+void Engine::reduce_wall_loads() {
+  const std::size_t nw = walls_.size();
+  if (nw == 0) return;
+  std::vector<double> buf(nw * 6);
+  for (std::size_t w = 0; w < nw; ++w) {
+    const WallLoad& L = loads_[w];
+    double* b = &buf[w * 6];
+    b[0] = L.force.x();
+    b[1] = L.force.y();
+    b[2] = L.force.z();
+    b[3] = L.normal;
+    b[4] = L.stiffness;
+    b[5] = static_cast<double>(L.contacts);
+  }
+  comm_.sum_in_place(buf);
+  for (std::size_t w = 0; w < nw; ++w) {
+    const double* b = &buf[w * 6];
+    walls_[w].force = Vec3(b[0], b[1], b[2]);
+    walls_[w].normal_force = b[3];
+    walls_[w].stiffness_sum = b[4];
+    walls_[w].contacts = std::lround(b[5]);
+  }
+}
+
+void Engine::step() {
+  if (!initialized_) throw std::logic_error("Engine::step before initialize");
+  timers_.next(Phase::kIntegrate);
+  const double disp2 = update_positions(p_, dt_);
+  for (Wall& w : walls_) w.move(dt_);
+  max_disp2_ = disp2;
+  const double half_skin = 0.5 * s_.skin;
+  timers_.next(Phase::kComm);
+  const bool need = comm_.any(rebuild_requested_ || max_disp2_ > half_skin * half_skin);
+  if (need) {
+    if (comm_.max(max_disp2_) > s_.skin * s_.skin) ++counters_.dangerous;
+    rebuild();
+  } else {
+    halo_plan_.forward(p_, comm_);
+  }
+  timers_.next(Phase::kContact);
+  clear_forces(p_);
+  tally_ = compute_pair_forces(p_, pairs_, s_.contact, dt_);
+  compute_wall_forces(p_, wpairs_, walls_, s_.contact, dt_, loads_);
+  timers_.next(Phase::kComm);
+  halo_plan_.reverse(p_, comm_);
+  reduce_wall_loads();
+  timers_.next(Phase::kIntegrate);
+  unbalanced_local_ = update_velocities(p_, s_.motion, dt_);
+  time_ += dt_;
+  ++step_;
+  timers_.next(Phase::kOther);
+}
+
+void Engine::run(long steps, const std::function<void(long)>& after_step) {
+  for (long k = 0; k < steps; ++k) {
+    step();
+    if (after_step) after_step(step_);
+  }
+}
+
+GlobalStats Engine::stats() const {
+  double ke = 0.0, vol = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) {
+    ke += 0.5 * p_.m[i] * p_.v[i].squaredNorm() + 0.5 * p_.inertia[i] * p_.w[i].squaredNorm();
+    vol += 4.0 / 3.0 * std::numbers::pi * std::pow(p_.r[i], 3);
+  }
+  long wall_contacts = 0;
+  for (const WallLoad& L : loads_) wall_contacts += L.contacts;
+  std::vector<double> buf = {static_cast<double>(p_.n_owned),
+                             static_cast<double>(tally_.touching),
+                             static_cast<double>(wall_contacts),
+                             tally_.normal_sum,
+                             unbalanced_local_,
+                             ke,
+                             vol,
+                             static_cast<double>(p_.n_ghost())};
+  comm_.sum_in_place(buf);
+  GlobalStats g;
+  g.particles = std::lround(buf[0]);
+  g.contacts = std::lround(buf[1]);
+  g.wall_contacts = std::lround(buf[2]);
+  g.contact_force_sum = buf[3];
+  g.unbalanced_sum = buf[4];
+  g.kinetic = buf[5];
+  g.ball_volume = buf[6];
+  g.ghosts = std::lround(buf[7]);
+  return g;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,123 @@
+#pragma once
+// The distributed DEM engine: rank-local physics from core/ driven by one short step
+// loop, with the decomposition, halo and migration of parallel/.
+//
+// One step (PFC order, physics.md §0):
+//   positions -> [rebuild | forward halo] -> contact forces -> reverse halo
+//   -> wall loads summed over ranks -> velocities -> walls move
+// Scenarios steer between steps (servo walls, radius growth, output).
+#include <functional>
+#include <vector>
+
+#include "core/contact_forces.hpp"
+#include "core/contact_lists.hpp"
+#include "core/integrate.hpp"
+#include "core/linear_contact.hpp"
+#include "core/particles.hpp"
+#include "core/timers.hpp"
+#include "core/walls.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/decomposition.hpp"
+#include "parallel/halo.hpp"
+
+namespace rockdem {
+
+struct EngineSettings {
+  LinearContactParams contact;
+  MotionParams motion;
+  double skin = 1.0e-4;           // neighbour-list skin [m]
+  double dt = 0.0;                // fixed timestep [s]; 0 = automatic
+  double dt_safety = 0.8;         // multiplies the critical timestep
+  double dt_max = 1.0e-5;         // cap when no contacts exist [s]
+  Box domain;                     // cell-grid extent (particles outside are clamped)
+  double rebalance_threshold = 1.2;  // max/avg owned particles that triggers METIS
+  int rebalance_every = 20;          // rebuilds between imbalance checks
+};
+
+// Global (all-rank) quantities; computed collectively by Engine::stats().
+struct GlobalStats {
+  long particles = 0;
+  long contacts = 0;             // touching ball-ball contacts
+  long wall_contacts = 0;
+  double contact_force_sum = 0;  // sum |F_c| over ball-ball contacts
+  double unbalanced_sum = 0;     // sum |F_i + m g| over particles
+  double kinetic = 0;            // translational + rotational kinetic energy [J]
+  double ball_volume = 0;        // sum of 4/3 pi r^3 [m^3]
+  long ghosts = 0;
+  double unbalanced_ratio() const {
+    // PFC's mechanical ratio: mean unbalanced force / mean contact force.
+    if (contacts == 0 || contact_force_sum == 0.0) return 0.0;
+    return (unbalanced_sum / std::max(1L, particles)) / (contact_force_sum / contacts);
+  }
+  double coordination() const { return particles ? 2.0 * contacts / particles : 0.0; }
+};
+
+struct EngineCounters {
+  long rebuilds = 0;
+  long dangerous = 0;      // rebuilds where some particle had moved more than the skin
+  long repartitions = 0;
+  long migrated = 0;       // particles sent to another rank (this rank)
+};
+
+class Engine {
+ public:
+  Engine(const Comm& comm, EngineSettings s);
+
+  ParticleStore& particles() { return p_; }
+  const ParticleStore& particles() const { return p_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  EngineSettings& settings() { return s_; }
+  const Comm& comm() const { return comm_; }
+  const Decomposition& decomposition() const { return decomp_; }
+  const PairList& pairs() const { return pairs_; }
+  const WallPairList& wall_pairs() const { return wpairs_; }
+  PhaseTimers& timers() { return timers_; }
+  const EngineCounters& counters() const { return counters_; }
+
+  // Partition by particle counts, migrate to owners and build lists. Call once after the
+  // initial particles are added (each rank may add any subset; gids must be unique).
+  void initialize();
+  void step();
+  void run(long steps, const std::function<void(long)>& after_step = {});
+  // Force a rebuild on the next step (e.g. after radii were changed).
+  void request_rebuild() { rebuild_requested_ = true; }
+  // Repartition with METIS now (collective), regardless of the imbalance.
+  void repartition();
+
+  GlobalStats stats() const;  // collective
+  double time() const { return time_; }
+  long step_index() const { return step_; }
+  double dt() const { return dt_; }
+  double halo_width() const { return halo_; }
+
+ private:
+  void rebuild();
+  void reduce_wall_loads();
+  void maybe_rebalance();
+
+  Comm comm_;
+  EngineSettings s_;
+  ParticleStore p_;
+  std::vector<Wall> walls_;
+  Decomposition decomp_;
+  HaloPlan halo_plan_;
+  PairList pairs_;
+  WallPairList wpairs_;
+  ContactHistory hist_;
+  std::vector<WallLoad> loads_;
+  PhaseTimers timers_;
+  EngineCounters counters_;
+  ContactTally tally_;
+  double unbalanced_local_ = 0.0;
+  double time_ = 0.0;
+  double dt_ = 0.0;
+  double halo_ = 0.0;
+  double max_disp2_ = 0.0;
+  long step_ = 0;
+  bool rebuild_requested_ = true;
+  bool initialized_ = false;
+  bool lists_valid_ = false;
+};
+
+}  // namespace rockdem

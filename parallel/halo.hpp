@@ -1,0 +1,39 @@
+#pragma once
+// Ghost particles. A HaloPlan says which owned particles each neighbour rank needs
+// (those within the halo width of one of its cells); it is built on rebuild steps and
+// reused every other step for the forward update (positions, velocities, ... : fields
+// with Sync::kEveryStep) and the reverse sum (fields with reduce = true).
+// Ghosts are stored after the owned particles, grouped by source rank.
+#include <vector>
+
+#include "core/particles.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/decomposition.hpp"
+
+namespace rockdem {
+
+struct HaloStats {
+  long ghosts = 0;              // ghosts held by this rank
+  long sent_per_step = 0;       // doubles sent per forward update
+};
+
+class HaloPlan {
+ public:
+  // Drop old ghosts, decide the sends, and create the new ghosts (all ghost fields).
+  void build(ParticleStore& p, const Decomposition& d, double halo, const Comm& c);
+  // Copy the per-step fields of owned particles into the neighbours' ghosts.
+  void forward(ParticleStore& p, const Comm& c);
+  // Add ghost force/torque (reduce fields) back into the owners, then zero them.
+  void reverse(ParticleStore& p, const Comm& c);
+  HaloStats stats() const;
+  const std::vector<int>& ranks() const { return ranks_; }
+
+ private:
+  void exchange(const Comm& c, int tag, bool to_ghosts);
+  std::vector<int> ranks_;
+  std::vector<std::vector<std::uint32_t>> send_;  // per neighbour: owned indices
+  std::vector<std::size_t> recv_start_, recv_count_;
+  std::vector<std::vector<double>> sbuf_, rbuf_;
+};
+
+}  // namespace rockdem
