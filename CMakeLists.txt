@@ -78,3 +78,8 @@ if(ROCKDEM_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The embedded default scenario (`rockdem run` with no file) is examples/pack_specimen.toml.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/pack_specimen.toml ROCKDEM_DEFAULT_CONFIG)
+configure_file(cmake/default_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scenarios/default_config.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/pack_specimen.toml)

@@ -36,10 +36,13 @@ void Wall::move(double dt) {
   std::visit(
       [&](auto& sh) {
         using T = std::decay_t<decltype(sh)>;
-        if constexpr (std::is_same_v<T, PlaneWall>)
+        if constexpr (std::is_same_v<T, PlaneWall>) {
           sh.point += sh.velocity * dt;
-        else
+          moved_since_build += sh.velocity.norm() * dt;
+        } else {
           sh.radius += sh.radial_velocity * dt;
+          moved_since_build += std::abs(sh.radial_velocity) * dt;
+        }
       },
       shape);
 }

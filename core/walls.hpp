@@ -52,6 +52,7 @@ struct Wall {
   long contacts = 0;          // ball-wall contacts with overlap > 0, summed over ranks
   double stiffness_sum = 0.0; // sum of kn over those contacts (servo gain)
   std::optional<double> temperature;  // fixed wall temperature (heat source), if any
+  double moved_since_build = 0.0;     // surface travel since the last neighbour build [m]
 
   void move(double dt);
 };

@@ -132,7 +132,9 @@ void Config::record(std::string_view key, T value) {
 }
 
 double Config::check_range(std::string_view key, double v, const Range& r) const {
-  auto bad = [&](const char* op, double lim) { fail(key, fmt::format("= {}: must be {} {}", v, op, lim)); };
+  auto bad = [&](const char* op, double lim) {
+    throw ConfigError(fmt::format("{}: key '{}' = {}: must be {} {}", source_, key, v, op, lim));
+  };
   if (r.min) {
     if (r.min_inclusive ? v < *r.min : v <= *r.min) bad(r.min_inclusive ? ">=" : ">", *r.min);
   }

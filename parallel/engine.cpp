@@ -18,7 +18,7 @@ Engine::Engine(const Comm& comm, EngineSettings s) : comm_(comm), s_(std::move(s
 void Engine::initialize() {
   double rmax = 0.0;
   for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
-  rmax = comm_.max(rmax);
+  rmax = std::max(comm_.max(rmax), s_.radius_hint);
   halo_ = 2.0 * rmax + s_.skin;
   decomp_.setup(s_.domain, halo_, comm_);
   const long before = comm_.sum(static_cast<long>(p_.n_owned));
@@ -82,6 +82,7 @@ void Engine::rebuild() {
   for (std::size_t i = 0; i < p_.n_owned; ++i) p_.x_build[i] = p_.x[i];
   build_pair_list(p_, s_.skin, s_.contact, hist_, pairs_);
   build_wall_list(p_, s_.skin, walls_, s_.contact, hist_, wpairs_);
+  for (Wall& w : walls_) w.moved_since_build = 0.0;
   if (s_.dt > 0.0) {
     dt_ = s_.dt;
   } else {
@@ -122,11 +123,17 @@ void Engine::step() {
   if (!initialized_) throw std::logic_error("Engine::step before initialize");
   timers_.next(Phase::kIntegrate);
   const double disp2 = update_positions(p_, dt_);
-  for (Wall& w : walls_) w.move(dt_);
+  // Walls are replicated, so their travel is the same on every rank; a wall and a
+  // particle approaching each other share the skin, hence the sum.
+  double wall_travel = 0.0;
+  for (Wall& w : walls_) {
+    w.move(dt_);
+    wall_travel = std::max(wall_travel, w.moved_since_build);
+  }
   max_disp2_ = disp2;
   const double half_skin = 0.5 * s_.skin;
   timers_.next(Phase::kComm);
-  const bool need = comm_.any(rebuild_requested_ || max_disp2_ > half_skin * half_skin);
+  const bool need = comm_.any(rebuild_requested_ || std::sqrt(max_disp2_) + wall_travel > half_skin);
   if (need) {
     if (comm_.max(max_disp2_) > s_.skin * s_.skin) ++counters_.dangerous;
     rebuild();

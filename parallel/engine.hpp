@@ -30,6 +30,7 @@ struct EngineSettings {
   double dt_safety = 0.8;         // multiplies the critical timestep
   double dt_max = 1.0e-5;         // cap when no contacts exist [s]
   Box domain;                     // cell-grid extent (particles outside are clamped)
+  double radius_hint = 0.0;       // largest radius expected later (sizes the cell grid)
   double rebalance_threshold = 1.2;  // max/avg owned particles that triggers METIS
   int rebalance_every = 20;          // rebuilds between imbalance checks
 };

@@ -13,6 +13,9 @@ file(GLOB MPI_SRC CONFIGURE_DEPENDS mpi/*.cpp)
 add_executable(mpi_tests test_main_mpi.cpp ${MPI_SRC})
 target_link_libraries(mpi_tests PRIVATE rockdem_scenarios Catch2::Catch2 rockdem_warnings)
 target_compile_definitions(mpi_tests PRIVATE ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# test_snapshot.cpp reads the snapshot files back with the HDF5 C API.
+target_include_directories(mpi_tests PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(mpi_tests PRIVATE ${HDF5_C_LIBRARIES})
 set(ROCKDEM_MPIEXEC_FLAGS --oversubscribe --allow-run-as-root)
 foreach(np 1 2 3)
   add_test(NAME mpi_np${np}
@@ -24,3 +27,20 @@ endforeach()
 # The command line itself, on the example scenarios (small, fast variants).
 add_test(NAME cli_help COMMAND rockdem --help)
 add_test(NAME cli_run_help COMMAND rockdem run --help)
+
+# Bad input: documented message and exit code 2.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+add_test(NAME cli_unknown_key COMMAND ${EXPECT} 2 "unknown key 'pack.porosty'.*did you mean 'pack.porosity'" --
+         $<TARGET_FILE:rockdem> run ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_unknown_key.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+add_test(NAME cli_negative_radius COMMAND ${EXPECT} 2 "key 'particles.radius_min' = -0.001: must be > 0" --
+         $<TARGET_FILE:rockdem> run ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_negative_radius.toml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+add_test(NAME cli_bad_override COMMAND ${EXPECT} 2 "key 'pack.porosity' = 1.5: must be < 1" --
+         $<TARGET_FILE:rockdem> run --set pack.porosity=1.5 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+add_test(NAME cli_missing_file COMMAND ${EXPECT} 2 "does not exist|File does not exist" --
+         $<TARGET_FILE:rockdem> run ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_such_file.toml)
+# The small example scenario, end to end on 2 ranks: it must converge and write its results.
+add_test(NAME example_pack_small_np2
+         COMMAND ${EXPECT} 0 "pack: porosity 0\\.[34][0-9]+, coordination [3-6]\\.[0-9]+, mean stress (9[89][0-9]{3}|1\\.0[0-2][0-9]*e\\+05) Pa \\(target 1e\\+05\\), unbalanced ratio [0-9.e+-]+$" --
+         ${MPIEXEC_EXECUTABLE} -n 2 ${ROCKDEM_MPIEXEC_FLAGS} $<TARGET_FILE:rockdem> run
+         ${PROJECT_SOURCE_DIR}/examples/pack_small.toml -o ${CMAKE_CURRENT_BINARY_DIR}/example_pack_small)
+set_tests_properties(example_pack_small_np2 PROPERTIES PROCESSORS 2 TIMEOUT 600)

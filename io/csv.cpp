@@ -1,0 +1,48 @@
+#include "io/csv.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace rockdem {
+
+CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, bool active)
+    : columns_(std::move(columns)) {
+  if (!active) return;
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+  std::fputs(fmt::format("{}\n", fmt::join(columns_, ",")).c_str(), f_);
+  std::fflush(f_);
+}
+
+CsvWriter::~CsvWriter() {
+  if (f_) std::fclose(f_);
+}
+
+CsvWriter::CsvWriter(CsvWriter&& o) noexcept : f_(std::exchange(o.f_, nullptr)), columns_(std::move(o.columns_)) {}
+
+CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
+  if (this != &o) {
+    if (f_) std::fclose(f_);
+    f_ = std::exchange(o.f_, nullptr);
+    columns_ = std::move(o.columns_);
+  }
+  return *this;
+}
+
+void CsvWriter::row(const std::vector<double>& values) {
+  if (!f_) return;
+  if (values.size() != columns_.size())
+    throw std::logic_error(fmt::format("CSV row has {} values for {} columns", values.size(), columns_.size()));
+  std::string line;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (k) line += ',';
+    line += fmt::format("{:.10g}", values[k]);
+  }
+  line += '\n';
+  std::fputs(line.c_str(), f_);
+  std::fflush(f_);
+}
+
+}  // namespace rockdem

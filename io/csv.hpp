@@ -1,0 +1,29 @@
+#pragma once
+// Time-series CSV written by rank 0: a header line, then one row per record. Values
+// are printed with 10 significant digits; the file is flushed after every row so a
+// crashed run keeps everything up to its last record.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace rockdem {
+
+class CsvWriter {
+ public:
+  CsvWriter() = default;
+  // Only the rank with `active` true opens the file; others ignore all calls.
+  CsvWriter(const std::string& path, std::vector<std::string> columns, bool active);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  CsvWriter(CsvWriter&& o) noexcept;
+  CsvWriter& operator=(CsvWriter&& o) noexcept;
+  void row(const std::vector<double>& values);
+  const std::vector<std::string>& columns() const { return columns_; }
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::vector<std::string> columns_;
+};
+
+}  // namespace rockdem

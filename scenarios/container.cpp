@@ -1,0 +1,161 @@
+#include "scenarios/container.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/rng.hpp"
+
+namespace rockdem {
+
+namespace {
+PlaneWall& plane(Engine& e, int w) { return std::get<PlaneWall>(e.walls()[w].shape); }
+const PlaneWall& plane(const Engine& e, int w) { return std::get<PlaneWall>(e.walls()[w].shape); }
+}  // namespace
+
+Container::Container(Engine& e, Shape shape, const Vec3& size, double wall_fric) : shape_(shape), size_(size) {
+  auto& walls = e.walls();
+  auto add = [&](const char* name, WallShape s) {
+    walls.push_back(Wall{name, std::move(s), wall_fric});
+    return static_cast<int>(walls.size()) - 1;
+  };
+  bottom_ = add("bottom", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});
+  top_ = add("top", PlaneWall{Vec3(0, 0, size.z()), -Vec3::UnitZ(), Vec3::Zero()});
+  if (shape == Shape::kCylinder) {
+    lateral_.push_back(add("side", CylinderWall{Vec3::Zero(), Vec3::UnitZ(), 0.5 * size.x(), 0.0}));
+  } else {
+    lateral_.push_back(add("xlo", PlaneWall{Vec3(-0.5 * size.x(), 0, 0), Vec3::UnitX(), Vec3::Zero()}));
+    lateral_.push_back(add("xhi", PlaneWall{Vec3(0.5 * size.x(), 0, 0), -Vec3::UnitX(), Vec3::Zero()}));
+    lateral_.push_back(add("ylo", PlaneWall{Vec3(0, -0.5 * size.y(), 0), Vec3::UnitY(), Vec3::Zero()}));
+    lateral_.push_back(add("yhi", PlaneWall{Vec3(0, 0.5 * size.y(), 0), -Vec3::UnitY(), Vec3::Zero()}));
+  }
+}
+
+Box Container::bounding_box(double margin) const {
+  Box b;
+  b.lo = Vec3(-0.5 * size_.x() - margin, -0.5 * size_.y() - margin, -margin);
+  b.hi = Vec3(0.5 * size_.x() + margin, 0.5 * size_.y() + margin, size_.z() + margin);
+  return b;
+}
+
+ContainerState Container::measure(const Engine& e, double ball_volume) const {
+  ContainerState s;
+  const auto& walls = e.walls();
+  s.height = plane(e, top_).point.z() - plane(e, bottom_).point.z();
+  double end_area = 0.0;
+  if (shape_ == Shape::kCylinder) {
+    const double r = std::get<CylinderWall>(walls[lateral_[0]].shape).radius;
+    end_area = std::numbers::pi * r * r;
+    s.width = 2.0 * r;
+    s.sigma_lateral = walls[lateral_[0]].normal_force / (2.0 * std::numbers::pi * r * s.height);
+  } else {
+    const double lx = plane(e, lateral_[1]).point.x() - plane(e, lateral_[0]).point.x();
+    const double ly = plane(e, lateral_[3]).point.y() - plane(e, lateral_[2]).point.y();
+    end_area = lx * ly;
+    s.width = 0.5 * (lx + ly);
+    s.sigma_lateral = (walls[lateral_[0]].normal_force + walls[lateral_[1]].normal_force) / (4.0 * ly * s.height) +
+                      (walls[lateral_[2]].normal_force + walls[lateral_[3]].normal_force) / (4.0 * lx * s.height);
+  }
+  s.volume = end_area * s.height;
+  s.sigma_top = walls[top_].normal_force / end_area;
+  s.sigma_bottom = walls[bottom_].normal_force / end_area;
+  s.porosity = 1.0 - ball_volume / s.volume;
+  return s;
+}
+
+void Container::servo(Engine& e, const ContainerState& s, const ServoParams& lateral, const ServoParams& axial) const {
+  auto& walls = e.walls();
+  const double dt = e.dt();
+  const double end_area = s.volume / s.height;
+  auto drive_plane = [&](int w, double sigma, double area, const ServoParams& sp) {
+    // Positive servo velocity moves the wall away from the specimen, i.e. against its normal.
+    const double v = servo_velocity(sp, sigma, area, walls[w].stiffness_sum, dt);
+    plane(e, w).velocity = -v * plane(e, w).normal;
+  };
+  drive_plane(top_, s.sigma_top, end_area, axial);
+  drive_plane(bottom_, s.sigma_bottom, end_area, axial);
+  if (shape_ == Shape::kCylinder) {
+    const double r = 0.5 * s.width;
+    auto& cyl = std::get<CylinderWall>(walls[lateral_[0]].shape);
+    cyl.radial_velocity = servo_velocity(lateral, s.sigma_lateral, 2.0 * std::numbers::pi * r * s.height,
+                                         walls[lateral_[0]].stiffness_sum, dt);
+  } else {
+    const double lx = plane(e, lateral_[1]).point.x() - plane(e, lateral_[0]).point.x();
+    const double ly = plane(e, lateral_[3]).point.y() - plane(e, lateral_[2]).point.y();
+    for (int k = 0; k < 4; ++k) {
+      const int w = lateral_[k];
+      const double area = (k < 2 ? ly : lx) * s.height;
+      drive_plane(w, walls[w].normal_force / area, area, lateral);
+    }
+  }
+}
+
+void Container::stop(Engine& e) const {
+  for (Wall& w : e.walls())
+    std::visit(
+        [](auto& sh) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(sh)>, PlaneWall>)
+            sh.velocity = Vec3::Zero();
+          else
+            sh.radial_velocity = 0.0;
+        },
+        w.shape);
+}
+
+bool Container::inside(const Vec3& x, double m) const {
+  if (x.z() < m || x.z() > size_.z() - m) return false;
+  if (shape_ == Shape::kCylinder) return std::hypot(x.x(), x.y()) <= 0.5 * size_.x() - m;
+  return std::abs(x.x()) <= 0.5 * size_.x() - m && std::abs(x.y()) <= 0.5 * size_.y() - m;
+}
+
+double Container::generate(Engine& e, const ParticleSpec& spec, double porosity, std::uint64_t seed) const {
+  const double volume = (shape_ == Shape::kCylinder ? std::numbers::pi * 0.25 * size_.x() * size_.x()
+                                                     : size_.x() * size_.y()) * size_.z();
+  const long n_target = std::lround((1.0 - porosity) * volume / spec.mean_volume());
+  if (n_target < 1) throw std::runtime_error("the container is too small for one particle");
+  // Lattice spacing: shrink until enough sites lie inside, half a spacing from every wall.
+  double a = std::cbrt(volume / static_cast<double>(n_target));
+  std::vector<std::array<double, 3>> sites;
+  for (int iter = 0; iter < 400 && static_cast<long>(sites.size()) < n_target; ++iter, a *= 0.99) {
+    sites.clear();
+    const double m = 0.5 * a;
+    const Vec3 lo(-0.5 * size_.x() + m, -0.5 * size_.y() + m, m);
+    const int nx = static_cast<int>(std::floor((size_.x() - 2 * m) / a)) + 1;
+    const int ny = static_cast<int>(std::floor((size_.y() - 2 * m) / a)) + 1;
+    const int nz = static_cast<int>(std::floor((size_.z() - 2 * m) / a)) + 1;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const Vec3 x = lo + a * Vec3(i, j, k);
+          if (inside(x, m * 0.999)) sites.push_back({x.x(), x.y(), x.z()});
+        }
+  }
+  if (static_cast<long>(sites.size()) < n_target) throw std::runtime_error("could not place the particles");
+  // Choose n_target sites uniformly at random (smallest hashes), numbered in site order.
+  std::vector<std::pair<std::uint64_t, std::size_t>> order(sites.size());
+  for (std::size_t s = 0; s < sites.size(); ++s) order[s] = {rng::bits(seed, s, 7), s};
+  std::nth_element(order.begin(), order.begin() + (n_target - 1), order.end());
+  std::vector<std::size_t> chosen(static_cast<std::size_t>(n_target));
+  for (long k = 0; k < n_target; ++k) chosen[k] = order[k].second;
+  std::sort(chosen.begin(), chosen.end());
+  // No two particles overlap: neighbours are a apart and each moves at most sqrt(3) * jitter,
+  // so 2 * 0.3 a + 2 * sqrt(3) * 0.05 a = 0.77 a < a.
+  const double scale = 0.3 * a / spec.radius_max;
+  const double jitter = 0.05 * a;
+  const Comm& c = e.comm();
+  for (long g = 0; g < n_target; ++g) {
+    if (g % c.size != c.rank) continue;
+    const auto& st = sites[chosen[g]];
+    const auto u = static_cast<std::uint64_t>(g);
+    const Vec3 pos(st[0] + jitter * (2 * rng::uniform(seed, u, 1) - 1),
+                   st[1] + jitter * (2 * rng::uniform(seed, u, 2) - 1),
+                   st[2] + jitter * (2 * rng::uniform(seed, u, 3) - 1));
+    const std::size_t i = e.particles().add_owned(g, pos, scale * spec.radius_of(seed, g), spec.density);
+    e.particles().temp[i] = spec.temperature;
+  }
+  return scale;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,86 @@
+// Scenario `granular_bench`: the W1 reference workload of shared/benchmarks.md. Reads a
+// packing (from `pack` with specimen.shape = "box"), installs the six box walls and
+// runs a fixed number of steps of Hookean contacts with tangential history and Coulomb
+// friction, timing only the stepping loop. Prints and writes particle-steps/s and
+// peak memory, for benchmarks/run_w1.py to compare with LAMMPS and LIGGGHTS.
+#include <chrono>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "io/log.hpp"
+#include "io/packing_io.hpp"
+#include "io/run_info.hpp"
+#include "parallel/timing_report.hpp"
+#include "scenarios/container.hpp"
+#include "scenarios/scenario.hpp"
+
+namespace rockdem {
+
+namespace {
+// Peak resident memory of this process [bytes] (VmHWM).
+double peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0;
+      in >> kb;
+      return kb * 1024.0;
+    }
+    std::getline(in, key);
+  }
+  return 0.0;
+}
+}  // namespace
+
+int run_granular_bench(RunContext& ctx) {
+  Config& cfg = ctx.cfg;
+  const std::string packing = cfg.get_string("bench.packing", "out/w1_pack/packing.txt");
+  const long steps = cfg.get_int("bench.steps", 2000, {1.0, std::nullopt});
+  const double density = cfg.get_double("particles.density", 2650.0, Range::positive());
+  const Vec3 size = cfg.get_vec3("specimen.size", Vec3(0.047198, 0.047198, 0.047198));
+  EngineSettings es;
+  es.contact.use_emod = false;
+  es.contact.kn = cfg.get_double("contact.kn", 1.0e6, Range::positive());
+  es.contact.ks = cfg.get_double("contact.ks", 2.0 / 7.0 * es.contact.kn, Range::positive());
+  es.contact.fric = cfg.get_double("contact.fric", 0.5, Range::non_negative());
+  es.motion.gravity = cfg.get_vec3("motion.gravity", Vec3(0, 0, -9.81));
+  es.motion.local_damping = cfg.get_double("motion.local_damping", 0.0, Range::between(0.0, 1.0));
+  es.dt = cfg.get_double("engine.dt", 1.0e-7, Range::positive());
+  es.skin = cfg.get_double("engine.skin", 1.0e-4, Range::positive());
+  cfg.check_unknown();
+  write_run_info(ctx.comm, ctx.out, cfg, "granular_bench", ctx.seed, ctx.command_line);
+
+  const double rss0 = peak_rss_bytes();
+  Engine e(ctx.comm, es);
+  Container box(e, Container::Shape::kBox, size, es.contact.fric);
+  e.settings().domain = box.bounding_box(2e-3);
+  const long n = read_packing(ctx.comm, e.particles(), packing, density);
+  e.initialize();
+  e.step();  // first step outside the timing (allocations)
+  e.timers().reset();
+  ctx.comm.barrier();
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run(steps);
+  ctx.comm.barrier();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string table = timing_report(e, secs, steps);
+  const double rss = ctx.comm.sum(peak_rss_bytes() - rss0);
+  const double rate = static_cast<double>(n) * steps / secs;
+  if (ctx.comm.root()) {
+    log::info("{}", table);
+    const std::string json = fmt::format(
+        "{{\"code\": \"rockdem\", \"workload\": \"W1\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
+        "\"seconds\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"per_core\": {:.6g}, "
+        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}}}\n",
+        n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds);
+    write_text_atomic(ctx.out / "bench.json", json);
+    log::info("W1: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle",
+              n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n);
+  }
+  return 0;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,81 @@
+// Scenario `pack`: the PFC genesis of a specimen (physics.md §3.7 steps 1-3).
+//  1. particles on a jittered lattice inside the container at a reduced radius scale;
+//  2. radius expansion in stages to the true radii (target porosity), frictionless;
+//  3. cycling to equilibrium, then servo control of the walls to a small isotropic
+//     stress until the stresses are within tolerance and the unbalanced-force ratio is low.
+// Writes timeseries.csv, summary.json, packing.txt, snapshots and the timing table.
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "io/csv.hpp"
+#include "io/log.hpp"
+#include "io/packing_io.hpp"
+#include "io/run_info.hpp"
+#include "io/snapshot.hpp"
+#include "parallel/timing_report.hpp"
+#include "scenarios/container.hpp"
+#include "scenarios/pack_stages.hpp"
+#include "scenarios/progress.hpp"
+#include "scenarios/scenario.hpp"
+
+namespace rockdem {
+
+int run_pack(RunContext& ctx) {
+  Config& cfg = ctx.cfg;
+  const ParticleSpec spec = read_particle_spec(cfg);
+  EngineSettings es = read_engine_settings(cfg);
+  PackSettings ps = read_pack_settings(cfg);
+  const bool lammps_data = cfg.get_bool("output.lammps_data", false);
+  cfg.check_unknown();
+  write_run_info(ctx.comm, ctx.out, cfg, "pack", ctx.seed, ctx.command_line);
+
+  es.domain = Box{};
+  es.radius_hint = spec.radius_max;
+  Engine e(ctx.comm, es);
+  Container box(e, ps.shape, ps.size, ps.wall_fric);
+  e.settings().domain = box.bounding_box(2.0 * spec.radius_max);
+  const double scale0 = box.generate(e, spec, ps.porosity, ctx.seed);
+  log::info("pack: {} particles in a {} of {:.4g} x {:.4g} x {:.4g} m, initial radius scale {:.3f}, {} ranks",
+            ctx.comm.sum(static_cast<long>(e.particles().n_owned)),
+            ps.shape == Container::Shape::kCylinder ? "cylinder" : "box", ps.size.x(), ps.size.y(), ps.size.z(),
+            scale0, ctx.comm.size);
+  e.initialize();
+
+  PackRecorder rec(ctx, e, box);
+  SnapshotSeries snaps((ctx.out / "snapshots").string(), "particles");
+  PackResult res = run_pack_stages(e, box, spec, ps, scale0, ctx.seed, rec, snaps);
+
+  const double loop = rec.elapsed();
+  snaps.write(ctx.comm, e.particles(), e.step_index(), e.time());
+  write_packing(ctx.comm, e.particles(), (ctx.out / "packing.txt").string());
+  if (lammps_data) {
+    const Box bb = box.bounding_box(0.0);
+    const double lo[3] = {bb.lo.x(), bb.lo.y(), bb.lo.z()}, hi[3] = {bb.hi.x(), bb.hi.y(), bb.hi.z()};
+    write_lammps_data(ctx.comm, e.particles(), (ctx.out / "packing.lammps").string(), spec.density, lo, hi);
+  }
+  const std::string table = timing_report(e, loop, e.step_index());
+  const GlobalStats g = e.stats();
+  const ContainerState cs = box.measure(e, g.ball_volume);
+  if (ctx.comm.root()) {
+    log::info("{}", table);
+    write_text_atomic(ctx.out / "timing.txt", table);
+    write_text_atomic(ctx.out / "summary.json",
+                      fmt::format("{{\n  \"particles\": {},\n  \"porosity\": {:.6f},\n  \"coordination\": {:.4f},\n"
+                                  "  \"mean_stress_Pa\": {:.6g},\n  \"sigma_lateral_Pa\": {:.6g},\n"
+                                  "  \"sigma_top_Pa\": {:.6g},\n  \"sigma_bottom_Pa\": {:.6g},\n"
+                                  "  \"unbalanced_ratio\": {:.4g},\n  \"converged\": {},\n  \"steps\": {},\n"
+                                  "  \"simulated_time_s\": {:.6g},\n  \"wall_seconds\": {:.4g},\n  \"ranks\": {}\n}}\n",
+                                  g.particles, cs.porosity, g.coordination(), cs.mean_stress(), cs.sigma_lateral,
+                                  cs.sigma_top, cs.sigma_bottom, g.unbalanced_ratio(), res.converged ? "true" : "false",
+                                  e.step_index(), e.time(), loop, ctx.comm.size));
+  }
+  log::info("pack: porosity {:.4f}, coordination {:.3f}, mean stress {:.4g} Pa (target {:.4g}), unbalanced ratio {:.2e}{}",
+            cs.porosity, g.coordination(), cs.mean_stress(), ps.stress, g.unbalanced_ratio(),
+            res.converged ? "" : "  (NOT converged within the step limits)");
+  log::info("results in {}", ctx.out.string());
+  return 0;
+}
+
+}  // namespace rockdem

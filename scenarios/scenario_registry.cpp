@@ -1,0 +1,13 @@
+#include "scenarios/scenario.hpp"
+
+namespace rockdem {
+
+const std::map<std::string, ScenarioInfo>& scenario_registry() {
+  static const std::map<std::string, ScenarioInfo> registry{
+      {"pack", {"pack and settle a cylindrical specimen (radius expansion + servo walls)", &run_pack}},
+      {"granular_bench", {"W1 benchmark: time a dense packed granular workload", &run_granular_bench}},
+  };
+  return registry;
+}
+
+}  // namespace rockdem
