@@ -30,7 +30,8 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const Vec3 arm_j = xc - p.x[j];
       const Vec3 vrel = (p.v[j] + p.w[j].cross(arm_j)) - (p.v[i] + p.w[i].cross(arm_i));
       const double m_eff = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
-      const Vec3 fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, s);
+      const double twist = 0.5 * (p.w[i] + p.w[j]).dot(n) * dt;
+      const Vec3 fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
       p.f[j] += fc;
       p.f[i] -= fc;
       p.t[j] += arm_j.cross(fc);
@@ -58,8 +59,10 @@ void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wal
       const Vec3 arm = g.point - p.x[i];
       const Vec3 vrel = g.wall_velocity - (p.v[i] + p.w[i].cross(arm));
       wall_law.fric = walls[w].fric;
+      // Walls do not spin in this model (no wall angular velocity yet): half the ball's spin.
+      const double twist = 0.5 * p.w[i].dot(g.normal) * dt;
       const Vec3 fc = linear_contact_force(wall_law, wl.kn[k], wl.ks[k], g.overlap, g.normal, vrel,
-                                           dt, p.m[i], s);
+                                           dt, p.m[i], twist, s);
       // fc acts on the wall (body 2); the ball feels -fc.
       p.f[i] -= fc;
       p.t[i] -= arm.cross(fc);

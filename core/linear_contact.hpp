@@ -48,13 +48,24 @@ inline void project_to_plane(Vec3& v, const Vec3& n) {
   if (new2 > 0.0) v *= std::sqrt(len2 / new2);
 }
 
+// Turn a tangential vector about n by `angle` (the pair's mean spin about the normal times
+// dt), so the stored force is carried round when both bodies spin together (§3.5 step 2).
+inline void rotate_about_normal(Vec3& v, const Vec3& n, double angle) {
+  // Second-order series of the exact rotation (angles are ~1e-6 rad per step); this avoids
+  // a sin/cos per contact per step.
+  if (angle == 0.0) return;
+  v += angle * n.cross(v) - (0.5 * angle * angle) * v;
+}
+
+// `twist` = 0.5 (w1 + w2) . n dt, the frame rotation about the normal over the step.
 inline Vec3 linear_contact_force(const LinearContactParams& p, double kn, double ks,
                                  double overlap, const Vec3& n, const Vec3& vrel, double dt,
-                                 double m_eff, ContactState& s) {
+                                 double m_eff, double twist, ContactState& s) {
   const double fn = kn * overlap;  // absolute mode, overlap > 0 here
   const double vn = vrel.dot(n);
   const Vec3 vt = vrel - vn * n;
   project_to_plane(s.fs, n);
+  rotate_about_normal(s.fs, n, twist);
   s.fs -= ks * dt * vt;
   const double fs_max = p.fric * fn;
   const double fs2 = s.fs.squaredNorm();

@@ -55,6 +55,13 @@ struct Wall {
   double moved_since_build = 0.0;     // surface travel since the last neighbour build [m]
 
   void move(double dt);
+  static Wall make(std::string name, WallShape shape, double fric) {
+    Wall w;
+    w.name = std::move(name);
+    w.shape = std::move(shape);
+    w.fric = fric;
+    return w;
+  }
 };
 
 }  // namespace rockdem

@@ -86,7 +86,10 @@ void Engine::rebuild() {
   if (s_.dt > 0.0) {
     dt_ = s_.dt;
   } else {
-    const double crit = comm_.min(critical_timestep(p_, pairs_, wpairs_));
+    // Dashpots lower the stability limit by sqrt(1 + beta^2) - beta (physics.md §4.4).
+    const auto f = [](double b) { return std::sqrt(1.0 + b * b) - b; };
+    const double dashpot = std::min(f(s_.contact.beta_n), f(s_.contact.beta_s));
+    const double crit = dashpot * comm_.min(critical_timestep(p_, pairs_, wpairs_));
     dt_ = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
   }
   ++counters_.rebuilds;

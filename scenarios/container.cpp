@@ -18,7 +18,7 @@ const PlaneWall& plane(const Engine& e, int w) { return std::get<PlaneWall>(e.wa
 Container::Container(Engine& e, Shape shape, const Vec3& size, double wall_fric) : shape_(shape), size_(size) {
   auto& walls = e.walls();
   auto add = [&](const char* name, WallShape s) {
-    walls.push_back(Wall{name, std::move(s), wall_fric});
+    walls.push_back(Wall::make(name, std::move(s), wall_fric));
     return static_cast<int>(walls.size()) - 1;
   };
   bottom_ = add("bottom", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()});

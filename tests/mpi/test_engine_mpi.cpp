@@ -81,12 +81,12 @@ void fill_lattice(Engine& e, int n_side, double a) {
 }
 
 void add_box_walls(Engine& e, double L) {
-  e.walls().push_back(Wall{"zlo", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()}, 0.5});
-  e.walls().push_back(Wall{"zhi", PlaneWall{Vec3(0, 0, L), -Vec3::UnitZ(), Vec3::Zero()}, 0.5});
-  e.walls().push_back(Wall{"xlo", PlaneWall{Vec3::Zero(), Vec3::UnitX(), Vec3::Zero()}, 0.5});
-  e.walls().push_back(Wall{"xhi", PlaneWall{Vec3(L, 0, 0), -Vec3::UnitX(), Vec3::Zero()}, 0.5});
-  e.walls().push_back(Wall{"ylo", PlaneWall{Vec3::Zero(), Vec3::UnitY(), Vec3::Zero()}, 0.5});
-  e.walls().push_back(Wall{"yhi", PlaneWall{Vec3(0, L, 0), -Vec3::UnitY(), Vec3::Zero()}, 0.5});
+  e.walls().push_back(Wall::make("zlo", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()}, 0.5));
+  e.walls().push_back(Wall::make("zhi", PlaneWall{Vec3(0, 0, L), -Vec3::UnitZ(), Vec3::Zero()}, 0.5));
+  e.walls().push_back(Wall::make("xlo", PlaneWall{Vec3::Zero(), Vec3::UnitX(), Vec3::Zero()}, 0.5));
+  e.walls().push_back(Wall::make("xhi", PlaneWall{Vec3(L, 0, 0), -Vec3::UnitX(), Vec3::Zero()}, 0.5));
+  e.walls().push_back(Wall::make("ylo", PlaneWall{Vec3::Zero(), Vec3::UnitY(), Vec3::Zero()}, 0.5));
+  e.walls().push_back(Wall::make("yhi", PlaneWall{Vec3(0, L, 0), -Vec3::UnitY(), Vec3::Zero()}, 0.5));
 }
 
 }  // namespace

@@ -133,9 +133,16 @@ TEST_CASE("contact history follows the gid pair through a rebuild and a reorderi
   build_wall_list(p, skin, walls, law, hist, wl);
   REQUIRE(pl.size() > 100);
   REQUIRE(wl.size() > 10);
+  // Wall candidates: exactly the owned particles with gap < skin (overlap > -skin).
+  std::size_t wall_ref = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    wall_ref += wall_geometry(walls[0].shape, p.x[i], p.r[i]).overlap > -skin;
+  CHECK(wl.size() == wall_ref);
 
-  // Markers: a unique shear force on every third pair (fn = 0 on some, to check that a
-  // shear-only state still counts as active) and on every second wall pair.
+  // Markers: a unique shear force on every third touching pair (fn = 0 on some, to check
+  // that a shear-only state still counts as active) and on every second touching wall pair.
+  // Only touching contacts carry history in the engine, and a touching pair stays listed
+  // after each end moves by less than skin/2 (below).
   auto marker = [](GlobalId a, GlobalId b) {
     return Vec3(static_cast<double>(a), static_cast<double>(b), 0.5 * static_cast<double>(a + b));
   };
@@ -143,6 +150,8 @@ TEST_CASE("contact history follows the gid pair through a rebuild and a reorderi
   for (std::size_t i = 0; i < p.n_owned; ++i)
     for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) {
       if (k % 3 != 0) continue;
+      const double rs = p.r[i] + p.r[pl.j[k]];
+      if ((p.x[pl.j[k]] - p.x[i]).squaredNorm() >= rs * rs) continue;
       const GlobalId a = p.gid[i], b = p.gid[pl.j[k]];
       pl.state[k].fs = marker(a, b);
       pl.state[k].fn = (k % 2) ? 0.0 : 1.0 + static_cast<double>(k);
@@ -152,12 +161,13 @@ TEST_CASE("contact history follows the gid pair through a rebuild and a reorderi
   for (std::size_t i = 0; i < p.n_owned; ++i)
     for (std::uint32_t k = wl.offset[i]; k < wl.offset[i + 1]; ++k) {
       if (k % 2 != 0) continue;
+      if (wall_geometry(walls[wl.wall[k]].shape, p.x[i], p.r[i]).overlap <= 0.0) continue;
       wl.state[k].fs = Vec3(-1.0, static_cast<double>(p.gid[i]), 2.0);
       wl.state[k].fn = 3.0;
       expect_wall[p.gid[i]] = wl.state[k];
     }
-  REQUIRE(!expect.empty());
-  REQUIRE(!expect_wall.empty());
+  REQUIRE(expect.size() > 50);
+  REQUIRE(expect_wall.size() > 5);
 
   extract_history(p, pl, wl, hist);
   // Only active states are kept.
@@ -247,16 +257,17 @@ TEST_CASE("owner rule with ghosts: a pair is listed only by the owner of its low
     CHECK(owned_ghost > 0);
     // Ghost-owned pairs with the ghost holding the lower gid exist geometrically but are
     // the other rank's: none may be listed here.
-    long ghost_lower_geom = 0;
+    long ghost_lower_geom = 0, ghost_lower_listed = 0;
     for (std::size_t gi = p.n_owned; gi < p.size(); ++gi)
       for (std::size_t oi = 0; oi < p.n_owned; ++oi) {
         if (p.gid[gi] >= p.gid[oi]) continue;
         const double cut = p.r[gi] + p.r[oi] + skin;
         if ((p.x[gi] - p.x[oi]).squaredNorm() < cut * cut) {
           ++ghost_lower_geom;
-          CHECK_FALSE(std::binary_search(got.begin(), got.end(), std::make_pair(p.gid[gi], p.gid[oi])));
+          ghost_lower_listed += std::binary_search(got.begin(), got.end(), std::make_pair(p.gid[gi], p.gid[oi]));
         }
       }
     CHECK(ghost_lower_geom > 0);
+    CHECK(ghost_lower_listed == 0);
   }
 }
