@@ -388,11 +388,11 @@ def main():
     ap.add_argument("--results", default=str(HERE / "results"), help="where w1_<date>.json and w1_latest.md go")
     ap.add_argument("--no-write", action="store_true", help="print only, write no results files")
     ap.add_argument("--timeout", type=float, default=900, help="seconds per run before it counts as failed")
-    ap.add_argument("--wait-idle", type=float, default=60,
+    ap.add_argument("--wait-idle", type=float, default=30,
                     help="before each run wait up to this many s for other processes to go quiet (0: never)")
     ap.add_argument("--idle-threshold", type=float, default=0.15, help="machine busy share counted as idle (0.15)")
-    ap.add_argument("--max-other-load", type=float, default=0.2,
-                    help="rerun a run whose other-process CPU share exceeded this (0.2) ...")
+    ap.add_argument("--max-other-load", type=float, default=0.25,
+                    help="rerun a run whose other-process CPU share exceeded this (0.25) ...")
     ap.add_argument("--retries", type=int, default=1, help="... at most this many times (1); the least disturbed counts")
     a = ap.parse_args()
 

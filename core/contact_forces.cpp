@@ -18,7 +18,7 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const double rsum = ri + p.r[j];
       ContactState& s = pl.state[k];
       if (dist2 >= rsum * rsum) {
-        s = ContactState{};  // inactive unbonded contact: history deleted (physics.md §3.4)
+        if (s.active()) s = ContactState{};  // inactive unbonded contact: history deleted (§3.4)
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -29,7 +29,7 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const Vec3 arm_i = xc - xi;
       const Vec3 arm_j = xc - p.x[j];
       const Vec3 vrel = (p.v[j] + p.w[j].cross(arm_j)) - (p.v[i] + p.w[i].cross(arm_i));
-      const double m_eff = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
+      const double m_eff = law.has_dashpots() ? p.m[i] * p.m[j] / (p.m[i] + p.m[j]) : 0.0;
       const double twist = 0.5 * (p.w[i] + p.w[j]).dot(n) * dt;
       const Vec3 fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
       p.f[j] += fc;
@@ -37,10 +37,16 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       p.t[j] += arm_j.cross(fc);
       p.t[i] -= arm_i.cross(fc);
       ++tally.touching;
-      tally.normal_sum += fc.norm();
     }
   }
   return tally;
+}
+
+double contact_force_sum(const PairList& pl) {
+  double sum = 0.0;
+  for (const ContactState& s : pl.state)
+    if (s.fn > 0.0) sum += std::sqrt(s.fn * s.fn + s.fs.squaredNorm());
+  return sum;
 }
 
 void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,

@@ -23,8 +23,12 @@ struct WallLoad {
 // Rank-local statistics of one force evaluation.
 struct ContactTally {
   long touching = 0;         // ball-ball pairs with overlap > 0
-  double normal_sum = 0.0;   // sum of |contact force| over ball-ball contacts [N]
 };
+
+// Sum of |F_c| over touching ball-ball contacts, from the stored history: the linear
+// normal and shear parts are orthogonal, so |F| = sqrt(Fn^2 + |Fs|^2). Used on demand
+// (statistics), not in the force loop.
+double contact_force_sum(const PairList& pl);
 
 // Ball-ball forces. Accumulates into p.f, p.t of both ends (ghost ends are reduced later).
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,

@@ -36,6 +36,7 @@ struct LinearContactParams {
     return std::numbers::pi * rmin * rmin * emod / length;
   }
   double shear_stiffness(double knormal) const { return use_emod ? knormal / kratio : ks; }
+  bool has_dashpots() const { return beta_n > 0.0 || beta_s > 0.0; }
 };
 
 // Rotate a stored tangential vector into the plane normal to n, keeping its length

@@ -104,6 +104,17 @@ void Decomposition::partition(const std::vector<double>& weights, const Comm& co
   build_neighbor_info(comm);
 }
 
+bool Decomposition::set_owner_map(const std::vector<int>& owners, const Comm& comm) {
+  if (owners.size() != owner_.size()) return false;
+  for (int o : owners)
+    if (o < 0 || o >= comm.size) return false;
+  owner_ = owners;
+  std::set<int> used(owner_.begin(), owner_.end());
+  parts_used_ = static_cast<int>(used.size());
+  build_neighbor_info(comm);
+  return true;
+}
+
 void Decomposition::build_neighbor_info(const Comm& comm) {
   const int n = num_cells();
   remote_start_.assign(n + 1, 0);

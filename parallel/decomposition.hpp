@@ -42,6 +42,10 @@ class Decomposition {
   std::vector<double> count_weights(const std::vector<Vec3>& owned_x, std::size_t n,
                                     const Comm& comm) const;
   int parts_used() const { return parts_used_; }
+  // The cell -> rank map, for checkpoints; set_owner_map restores one saved with the same
+  // grid and rank count (returns false, changing nothing, if it does not fit).
+  const std::vector<int>& owner_map() const { return owner_; }
+  bool set_owner_map(const std::vector<int>& owners, const Comm& comm);
 
  private:
   void build_neighbor_info(const Comm& comm);

@@ -164,6 +164,44 @@ void Engine::run(long steps, const std::function<void(long)>& after_step) {
   }
 }
 
+ContactHistory Engine::current_history() const {
+  ContactHistory h;
+  if (lists_valid_)
+    extract_history(p_, pairs_, wpairs_, h);
+  else
+    h = hist_;
+  return h;
+}
+
+void Engine::restore(ContactHistory history, double time, long step, double dt, const EngineCounters& counters,
+                     const std::vector<int>* owner_map) {
+  p_.clear_ghosts();
+  hist_ = std::move(history);
+  if (hist_.offset.size() != p_.n_owned + 1) throw std::runtime_error("restore: history does not match particles");
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
+  rmax = std::max(comm_.max(rmax), s_.radius_hint);
+  halo_ = 2.0 * rmax + s_.skin;
+  decomp_.setup(s_.domain, halo_, comm_);
+  const long before = comm_.sum(static_cast<long>(p_.n_owned));
+  migrate(p_, hist_, decomp_, comm_);
+  if (owner_map && decomp_.set_owner_map(*owner_map, comm_)) {
+    migrate(p_, hist_, decomp_, comm_);
+  } else {
+    repartition();
+  }
+  const long after = comm_.sum(static_cast<long>(p_.n_owned));
+  if (before != after)
+    throw std::runtime_error(fmt::format("particle count changed in restore: {} -> {}", before, after));
+  time_ = time;
+  step_ = step;
+  dt_ = dt;
+  counters_ = counters;
+  initialized_ = true;
+  lists_valid_ = false;
+  rebuild_requested_ = true;
+}
+
 GlobalStats Engine::stats() const {
   double ke = 0.0, vol = 0.0;
   for (std::size_t i = 0; i < p_.n_owned; ++i) {
@@ -175,7 +213,7 @@ GlobalStats Engine::stats() const {
   std::vector<double> buf = {static_cast<double>(p_.n_owned),
                              static_cast<double>(tally_.touching),
                              static_cast<double>(wall_contacts),
-                             tally_.normal_sum,
+                             contact_force_sum(pairs_),
                              unbalanced_local_,
                              ke,
                              vol,

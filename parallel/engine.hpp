@@ -87,6 +87,18 @@ class Engine {
   void repartition();
 
   GlobalStats stats() const;  // collective
+
+  // --- checkpoint support ---
+  // The contact history as of now (from the live lists), per owned particle.
+  ContactHistory current_history() const;
+  // Restart: the caller has filled particles() (owned only, any distribution over ranks)
+  // and `history` for them, and the walls. Restores the clock and counters, distributes
+  // the particles (with `owner_map` when it fits this grid and rank count, so a restart on
+  // the same rank count reproduces the run bit for bit; otherwise a fresh METIS
+  // partition) and schedules a rebuild for the first step. Collective.
+  void restore(ContactHistory history, double time, long step, double dt, const EngineCounters& counters,
+               const std::vector<int>* owner_map);
+  EngineCounters& counters_mut() { return counters_; }
   double time() const { return time_; }
   long step_index() const { return step_; }
   double dt() const { return dt_; }

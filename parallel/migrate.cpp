@@ -92,7 +92,11 @@ void sort_owned_by_cell(ParticleStore& p, ContactHistory& hist, const Decomposit
   for (std::size_t i = 0; i < n; ++i) key[i] = d.cell_of(p.x[i]);
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return key[a] < key[b]; });
+  // (cell, gid) is a canonical order: it depends on positions and ids only, not on the
+  // history of the run, so a restart reproduces the same summation order.
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) {
+    return key[a] != key[b] ? key[a] < key[b] : p.gid[a] < p.gid[b];
+  });
   ParticleStore sorted;
   sorted.resize(n);
   sorted.n_owned = n;
