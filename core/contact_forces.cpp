@@ -5,9 +5,10 @@
 namespace rockdem {
 
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
-                                 double dt) {
+                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks) {
   ContactTally tally;
   const std::size_t n_owned = p.n_owned;
+  const bool any_bonds = !pl.bonds.empty();
   for (std::size_t i = 0; i < n_owned; ++i) {
     const Vec3 xi = p.x[i];
     const double ri = p.r[i];
@@ -17,26 +18,46 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const double dist2 = d.squaredNorm();
       const double rsum = ri + p.r[j];
       ContactState& s = pl.state[k];
-      if (dist2 >= rsum * rsum) {
+      const std::int32_t bi = any_bonds ? pl.bond[k] : -1;
+      if (dist2 >= rsum * rsum && bi < 0) {
         if (s.active()) s = ContactState{};  // inactive unbonded contact: history deleted (§3.4)
         continue;
       }
       const double dist = std::sqrt(dist2);
       const Vec3 n = d / dist;
-      const double overlap = rsum - dist;
-      // Contact point at the middle of the overlap region.
+      const double overlap = rsum - dist;  // negative: a bonded pair with a gap
+      // Contact point in the middle of the overlap (or gap) region.
       const Vec3 xc = xi + (ri - 0.5 * overlap) * n;
       const Vec3 arm_i = xc - xi;
       const Vec3 arm_j = xc - p.x[j];
       const Vec3 vrel = (p.v[j] + p.w[j].cross(arm_j)) - (p.v[i] + p.w[i].cross(arm_i));
-      const double m_eff = law.has_dashpots() ? p.m[i] * p.m[j] / (p.m[i] + p.m[j]) : 0.0;
       const double twist = 0.5 * (p.w[i] + p.w[j]).dot(n) * dt;
-      const Vec3 fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
+      Vec3 fc = Vec3::Zero();
+      if (overlap > 0.0) {
+        const double m_eff = law.has_dashpots() ? p.m[i] * p.m[j] / (p.m[i] + p.m[j]) : 0.0;
+        fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
+        ++tally.touching;
+      } else if (s.active()) {
+        s = ContactState{};  // the linear part carries no tension
+      }
+      if (bi >= 0) {
+        BondState& b = pl.bonds[bi];
+        const BondStatus st = update_bond(b, n, vrel * dt, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi);
+        if (st == BondStatus::kIntact) {
+          fc += b.fn * n + b.fs;
+          const Vec3 m = b.mt + b.mb;
+          p.t[j] += m;
+          p.t[i] -= m;
+          ++tally.bonds;
+        } else {
+          breaks.push_back({p.gid[i], p.gid[j], 0.0, xc, n, st, b.fn, b.fs.norm(), b.radius});
+          pl.bond[k] = -1;  // from now on a plain linear contact
+        }
+      }
       p.f[j] += fc;
       p.f[i] -= fc;
       p.t[j] += arm_j.cross(fc);
       p.t[i] -= arm_i.cross(fc);
-      ++tally.touching;
     }
   }
   return tally;

@@ -23,6 +23,26 @@ struct WallLoad {
 // Rank-local statistics of one force evaluation.
 struct ContactTally {
   long touching = 0;         // ball-ball pairs with overlap > 0
+  long bonds = 0;            // intact parallel bonds after this step
+};
+
+// The material-wide part of the bond law (per-bond radius, stiffness, strengths live in
+// BondState).
+struct BondLaw {
+  double mcf = 1.0;      // moment contribution factor beta
+  double tan_phi = 0.0;  // tangent of the bond friction angle
+};
+
+// A bond that broke this step (the crack log; physics.md §5.5).
+struct BondBreak {
+  GlobalId a = 0, b = 0;      // gids, a < b
+  double time = 0.0;          // simulated time [s] (set by the engine)
+  Vec3 point = Vec3::Zero();  // contact point
+  Vec3 normal = Vec3::Zero();
+  BondStatus mode = BondStatus::kTension;
+  double fn = 0.0;            // bond normal force at break, compression positive [N]
+  double fs = 0.0;            // |bond shear force| at break [N]
+  double radius = 0.0;        // bond radius [m]
 };
 
 // Sum of |F_c| over touching ball-ball contacts, from the stored history: the linear
@@ -31,8 +51,10 @@ struct ContactTally {
 double contact_force_sum(const PairList& pl);
 
 // Ball-ball forces. Accumulates into p.f, p.t of both ends (ghost ends are reduced later).
+// Bonded pairs also get the parallel-bond force and moment (active whatever the gap);
+// bonds that break are appended to `breaks`.
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
-                                 double dt);
+                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks);
 
 // Ball-wall forces for owned particles; loads has one entry per wall.
 void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,

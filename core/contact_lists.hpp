@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/contact_state.hpp"
+#include "core/parallel_bond.hpp"
 
 namespace rockdem {
 
@@ -18,6 +19,11 @@ struct PairList {
   std::vector<std::uint32_t> j;       // partner local index (owned or ghost)
   std::vector<double> kn, ks;         // stiffnesses fixed at build [N/m]
   std::vector<ContactState> state;
+  // Parallel bonds: bond[k] indexes `bonds` for a bonded pair, -1 otherwise. A pair whose
+  // bond broke keeps -1 from the step it broke; its BondState stays (status = mode) until
+  // the next build drops it.
+  std::vector<std::int32_t> bond;
+  std::vector<BondState> bonds;
   std::size_t size() const { return j.size(); }
 };
 
@@ -31,14 +37,24 @@ struct WallPairList {
 
 // Per-owned-particle contact history in CSR form. It is extracted from the lists
 // before migration, travels with its particle, and is re-attached after the build.
+struct BondEntry {
+  GlobalId partner = 0;  // the higher-gid end
+  BondState state;
+};
+
 struct ContactHistory {
   std::vector<std::uint32_t> offset;  // size n_owned + 1
   std::vector<PartnerHistory> entries;
+  std::vector<std::uint32_t> bond_offset;  // size n_owned + 1: intact bonds owned by particle i
+  std::vector<BondEntry> bonds;
   void clear(std::size_t n_owned) {
     offset.assign(n_owned + 1, 0);
     entries.clear();
+    bond_offset.assign(n_owned + 1, 0);
+    bonds.clear();
   }
   std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+  std::size_t bond_count(std::size_t i) const { return bond_offset[i + 1] - bond_offset[i]; }
 };
 
 }  // namespace rockdem

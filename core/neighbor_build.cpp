@@ -3,10 +3,19 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <unordered_map>
 
 namespace rockdem {
 
 namespace {
+
+const BondState* find_bond(const ContactHistory& hist, std::size_t i, GlobalId partner) {
+  if (hist.bond_offset.size() <= i + 1) return nullptr;
+  for (std::uint32_t k = hist.bond_offset[i]; k < hist.bond_offset[i + 1]; ++k)
+    if (hist.bonds[k].partner == partner) return &hist.bonds[k].state;
+  return nullptr;
+}
 
 const ContactState* find_history(const ContactHistory& hist, std::size_t i, GlobalId partner) {
   if (hist.offset.size() <= i + 1) return nullptr;
@@ -82,7 +91,11 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
   out.kn.clear();
   out.ks.clear();
   out.state.clear();
+  out.bond.clear();
+  out.bonds.clear();
   std::vector<std::uint32_t> found;
+  // gid -> local index, built only if a bonded partner lies beyond the search radius.
+  std::unordered_map<GlobalId, std::uint32_t> by_gid;
   for (std::size_t i = 0; i < n_owned; ++i) {
     out.offset[i] = static_cast<std::uint32_t>(out.j.size());
     const auto c = grid.coords(p.x[i]);
@@ -106,6 +119,20 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
         }
       }
     }
+    // A bonded pair is active whatever its gap: make sure every bond partner is listed.
+    if (hist.bond_offset.size() == n_owned + 1) {
+      for (std::uint32_t b = hist.bond_offset[i]; b < hist.bond_offset[i + 1]; ++b) {
+        const GlobalId partner = hist.bonds[b].partner;
+        const bool listed = std::any_of(found.begin(), found.end(), [&](std::uint32_t jj) { return p.gid[jj] == partner; });
+        if (listed) continue;
+        if (by_gid.empty())
+          for (std::size_t q = 0; q < p.size(); ++q) by_gid.emplace(p.gid[q], static_cast<std::uint32_t>(q));
+        const auto it = by_gid.find(partner);
+        if (it == by_gid.end())
+          throw std::runtime_error("bond partner not present on the owner rank (halo too narrow for a stretched bond)");
+        found.push_back(it->second);
+      }
+    }
     // Sorted partners give a deterministic, cache-friendlier order.
     std::sort(found.begin(), found.end());
     for (std::uint32_t jj : found) {
@@ -115,6 +142,13 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
       out.ks.push_back(law.shear_stiffness(kn));
       const ContactState* h = find_history(hist, i, p.gid[jj]);
       out.state.push_back(h ? *h : ContactState{});
+      const BondState* b = find_bond(hist, i, p.gid[jj]);
+      if (b) {
+        out.bond.push_back(static_cast<std::int32_t>(out.bonds.size()));
+        out.bonds.push_back(*b);
+      } else {
+        out.bond.push_back(-1);
+      }
     }
   }
   out.offset[n_owned] = static_cast<std::uint32_t>(out.j.size());
@@ -151,10 +185,15 @@ void extract_history(const ParticleStore& p, const PairList& pairs, const WallPa
   hist.clear(p.n_owned);
   const bool have_pairs = pairs.offset.size() == p.n_owned + 1;
   const bool have_walls = wpairs.offset.size() == p.n_owned + 1;
+  const bool have_bonds = have_pairs && pairs.bond.size() == pairs.j.size();
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     if (have_pairs)
       for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k)
         if (pairs.state[k].active()) hist.entries.push_back({p.gid[pairs.j[k]], pairs.state[k]});
+    if (have_bonds)
+      for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k)
+        if (pairs.bond[k] >= 0) hist.bonds.push_back({p.gid[pairs.j[k]], pairs.bonds[pairs.bond[k]]});
+    hist.bond_offset[i + 1] = static_cast<std::uint32_t>(hist.bonds.size());
     if (have_walls)
       for (std::uint32_t k = wpairs.offset[i]; k < wpairs.offset[i + 1]; ++k)
         if (wpairs.state[k].active())

@@ -17,6 +17,17 @@ double critical_timestep(const ParticleStore& p, const PairList& pl, const WallP
       ktran[j] += kt;
       krot[i] += pl.ks[k] * p.r[i] * p.r[i];
       krot[j] += pl.ks[k] * p.r[j] * p.r[j];
+      if (!pl.bond.empty() && pl.bond[k] >= 0) {
+        // Parallel bond in parallel with the linear springs (physics.md §11.2):
+        // translational k_b A, rotational ks_b A r^2 + max(ks_b J, kn_b I).
+        const BondState& b = pl.bonds[pl.bond[k]];
+        const double kb = std::max(b.kn, b.ks) * b.area();
+        ktran[i] += kb;
+        ktran[j] += kb;
+        const double kr = std::max(b.ks * b.polar(), b.kn * b.inertia());
+        krot[i] += b.ks * b.area() * p.r[i] * p.r[i] + kr;
+        krot[j] += b.ks * b.area() * p.r[j] * p.r[j] + kr;
+      }
     }
     for (std::uint32_t k = wl.offset[i]; k < wl.offset[i + 1]; ++k) {
       ktran[i] += std::max(wl.kn[k], wl.ks[k]);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/bond_install.hpp"
 #include "core/neighbor_build.hpp"
 #include "core/timestep.hpp"
 #include "parallel/migrate.hpp"
@@ -145,7 +146,12 @@ void Engine::step() {
   }
   timers_.next(Phase::kContact);
   clear_forces(p_);
-  tally_ = compute_pair_forces(p_, pairs_, s_.contact, dt_);
+  const std::size_t nb0 = breaks_.size();
+  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_);
+  for (std::size_t k = nb0; k < breaks_.size(); ++k) {
+    breaks_[k].time = time_ + dt_;
+    (breaks_[k].mode == BondStatus::kTension ? broken_tension_ : broken_shear_) += 1;
+  }
   compute_wall_forces(p_, wpairs_, walls_, s_.contact, dt_, loads_);
   timers_.next(Phase::kComm);
   halo_plan_.reverse(p_, comm_);
@@ -162,6 +168,17 @@ void Engine::run(long steps, const std::function<void(long)>& after_step) {
     step();
     if (after_step) after_step(step_);
   }
+}
+
+long Engine::intact_bonds() const {
+  long n = 0;
+  for (std::int32_t b : pairs_.bond) n += (b >= 0);
+  return n;
+}
+
+long Engine::install_bonds(const BondParams& params) {
+  const long added = rockdem::install_bonds(p_, pairs_, params);
+  return comm_.sum(added);
 }
 
 ContactHistory Engine::current_history() const {
@@ -217,7 +234,10 @@ GlobalStats Engine::stats() const {
                              unbalanced_local_,
                              ke,
                              vol,
-                             static_cast<double>(p_.n_ghost())};
+                             static_cast<double>(p_.n_ghost()),
+                             static_cast<double>(intact_bonds()),
+                             static_cast<double>(broken_tension_),
+                             static_cast<double>(broken_shear_)};
   comm_.sum_in_place(buf);
   GlobalStats g;
   g.particles = std::lround(buf[0]);
@@ -228,6 +248,9 @@ GlobalStats Engine::stats() const {
   g.kinetic = buf[5];
   g.ball_volume = buf[6];
   g.ghosts = std::lround(buf[7]);
+  g.bonds = std::lround(buf[8]);
+  g.broken_tension = std::lround(buf[9]);
+  g.broken_shear = std::lround(buf[10]);
   return g;
 }
 

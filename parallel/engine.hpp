@@ -7,8 +7,10 @@
 //   -> wall loads summed over ranks -> velocities -> walls move
 // Scenarios steer between steps (servo walls, radius growth, output).
 #include <functional>
+#include <utility>
 #include <vector>
 
+#include "core/bond_params.hpp"
 #include "core/contact_forces.hpp"
 #include "core/contact_lists.hpp"
 #include "core/integrate.hpp"
@@ -24,6 +26,7 @@ namespace rockdem {
 
 struct EngineSettings {
   LinearContactParams contact;
+  BondLaw bond_law;               // material-wide bond law (beta, tan phi_b)
   MotionParams motion;
   double skin = 1.0e-4;           // neighbour-list skin [m]
   double dt = 0.0;                // fixed timestep [s]; 0 = automatic
@@ -45,6 +48,9 @@ struct GlobalStats {
   double kinetic = 0;            // translational + rotational kinetic energy [J]
   double ball_volume = 0;        // sum of 4/3 pi r^3 [m^3]
   long ghosts = 0;
+  long bonds = 0;                // intact parallel bonds
+  long broken_tension = 0;       // bonds broken in tension since the start
+  long broken_shear = 0;         // bonds broken in shear since the start
   double unbalanced_ratio() const {
     // PFC's mechanical ratio: mean unbalanced force / mean contact force.
     if (contacts == 0 || contact_force_sum == 0.0) return 0.0;
@@ -85,6 +91,10 @@ class Engine {
   void request_rebuild() { rebuild_requested_ = true; }
   // Repartition with METIS now (collective), regardless of the imbalance.
   void repartition();
+  // Bond the current contacts (collective); returns the number of bonds added globally.
+  long install_bonds(const BondParams& params);
+  // Bonds broken since the last call on this rank (time-stamped); the caller logs them.
+  std::vector<BondBreak> take_breaks() { return std::exchange(breaks_, {}); }
 
   GlobalStats stats() const;  // collective
 
@@ -107,6 +117,7 @@ class Engine {
  private:
   void rebuild();
   void reduce_wall_loads();
+  long intact_bonds() const;
   void maybe_rebalance();
 
   Comm comm_;
@@ -119,6 +130,8 @@ class Engine {
   WallPairList wpairs_;
   ContactHistory hist_;
   std::vector<WallLoad> loads_;
+  std::vector<BondBreak> breaks_;
+  long broken_tension_ = 0, broken_shear_ = 0;  // rank-local totals
   PhaseTimers timers_;
   EngineCounters counters_;
   ContactTally tally_;

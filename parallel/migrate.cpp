@@ -9,6 +9,31 @@ namespace rockdem {
 namespace {
 bool persist_field(const FieldInfo& f) { return f.persist; }
 
+constexpr std::size_t kBondWidth = 17;
+
+void pack_bond(const BondEntry& e, std::vector<double>& out) {
+  const BondState& b = e.state;
+  out.push_back(std::bit_cast<double>(e.partner));
+  for (const Vec3* v : {&b.fs, &b.mt, &b.mb}) out.insert(out.end(), {v->x(), v->y(), v->z()});
+  out.insert(out.end(), {b.fn, b.radius, b.kn, b.ks, b.ten, b.coh, static_cast<double>(b.status)});
+}
+
+const double* unpack_bond(const double* in, BondEntry& e) {
+  e.partner = std::bit_cast<GlobalId>(in[0]);
+  BondState& b = e.state;
+  b.fs = Vec3(in[1], in[2], in[3]);
+  b.mt = Vec3(in[4], in[5], in[6]);
+  b.mb = Vec3(in[7], in[8], in[9]);
+  b.fn = in[10];
+  b.radius = in[11];
+  b.kn = in[12];
+  b.ks = in[13];
+  b.ten = in[14];
+  b.coh = in[15];
+  b.status = static_cast<BondStatus>(static_cast<int>(in[16]));
+  return in + kBondWidth;
+}
+
 void pack_history(const ContactHistory& h, std::size_t i, std::vector<double>& out) {
   out.push_back(static_cast<double>(h.count(i)));
   for (std::uint32_t k = h.offset[i]; k < h.offset[i + 1]; ++k) {
@@ -19,6 +44,9 @@ void pack_history(const ContactHistory& h, std::size_t i, std::vector<double>& o
     out.push_back(e.state.fs.z());
     out.push_back(e.state.fn);
   }
+  const std::size_t nb = h.bond_offset.size() == h.offset.size() ? h.bond_count(i) : 0;
+  out.push_back(static_cast<double>(nb));
+  for (std::size_t k = 0; k < nb; ++k) pack_bond(h.bonds[h.bond_offset[i] + k], out);
 }
 
 // Rebuild the CSR offsets after entries were appended per particle in order.
@@ -27,10 +55,15 @@ struct HistoryBuilder {
   void begin() {
     out.offset.assign(1, 0);
     out.entries.clear();
+    out.bond_offset.assign(1, 0);
+    out.bonds.clear();
   }
   void copy_from(const ContactHistory& h, std::size_t i) {
     out.entries.insert(out.entries.end(), h.entries.begin() + h.offset[i], h.entries.begin() + h.offset[i + 1]);
     out.offset.push_back(static_cast<std::uint32_t>(out.entries.size()));
+    if (h.bond_offset.size() == h.offset.size())
+      out.bonds.insert(out.bonds.end(), h.bonds.begin() + h.bond_offset[i], h.bonds.begin() + h.bond_offset[i + 1]);
+    out.bond_offset.push_back(static_cast<std::uint32_t>(out.bonds.size()));
   }
   const double* unpack(const double* in) {
     const auto n = static_cast<std::size_t>(*in++);
@@ -42,6 +75,13 @@ struct HistoryBuilder {
       out.entries.push_back(e);
     }
     out.offset.push_back(static_cast<std::uint32_t>(out.entries.size()));
+    const auto nb = static_cast<std::size_t>(*in++);
+    for (std::size_t k = 0; k < nb; ++k) {
+      BondEntry e;
+      in = unpack_bond(in, e);
+      out.bonds.push_back(e);
+    }
+    out.bond_offset.push_back(static_cast<std::uint32_t>(out.bonds.size()));
     return in;
   }
 };
