@@ -70,6 +70,8 @@ file(GLOB ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)
 list(REMOVE_ITEM ROCKDEM_SCEN_SRC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/main.cpp)
 add_library(rockdem_scenarios STATIC ${ROCKDEM_SCEN_SRC})
 target_link_libraries(rockdem_scenarios PUBLIC rockdem_io PRIVATE rockdem_warnings)
+# Where tools/ (plot scripts) live, for the scenarios that make plots.
+target_compile_definitions(rockdem_scenarios PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(rockdem scenarios/main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem_scenarios CLI11::CLI11 rockdem_warnings)

@@ -4,6 +4,16 @@
 
 namespace rockdem {
 
+std::vector<double> gather_to_root(const Comm& c, const std::vector<double>& mine) {
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(c.size), displs(c.size);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, c.comm);
+  std::exclusive_scan(counts.begin(), counts.end(), displs.begin(), 0);
+  std::vector<double> all(c.root() ? static_cast<std::size_t>(displs.back() + counts.back()) : 0);
+  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, c.comm);
+  return all;
+}
+
 std::vector<double> alltoallv(const Comm& c, const std::vector<std::vector<double>>& send,
                               std::vector<int>* recv_counts) {
   std::vector<int> scount(c.size), rcount(c.size), sdispl(c.size), rdispl(c.size);

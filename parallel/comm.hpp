@@ -61,6 +61,10 @@ struct Comm {
   }
 };
 
+// Gather variable-length double buffers on rank 0 (concatenated in rank order); other
+// ranks get an empty vector. For logs and small outputs.
+std::vector<double> gather_to_root(const Comm& c, const std::vector<double>& mine);
+
 // Exchange variable-length double buffers with every rank (counts by MPI_Alltoall, data by
 // MPI_Alltoallv). Used on rebuild steps only (migration); per-step traffic uses HaloPlan.
 std::vector<double> alltoallv(const Comm& c, const std::vector<std::vector<double>>& send,

@@ -65,17 +65,24 @@ ContainerState Container::measure(const Engine& e, double ball_volume) const {
   return s;
 }
 
+namespace {
+// Positive servo velocity moves the wall away from the specimen, i.e. against its normal.
+void drive_plane(Engine& e, int w, double sigma, double area, const ServoParams& sp) {
+  const double v = servo_velocity(sp, sigma, area, e.walls()[w].stiffness_sum, e.dt());
+  plane(e, w).velocity = -v * plane(e, w).normal;
+}
+}  // namespace
+
 void Container::servo(Engine& e, const ContainerState& s, const ServoParams& lateral, const ServoParams& axial) const {
+  const double end_area = s.volume / s.height;
+  drive_plane(e, top_, s.sigma_top, end_area, axial);
+  drive_plane(e, bottom_, s.sigma_bottom, end_area, axial);
+  servo_lateral(e, s, lateral);
+}
+
+void Container::servo_lateral(Engine& e, const ContainerState& s, const ServoParams& lateral) const {
   auto& walls = e.walls();
   const double dt = e.dt();
-  const double end_area = s.volume / s.height;
-  auto drive_plane = [&](int w, double sigma, double area, const ServoParams& sp) {
-    // Positive servo velocity moves the wall away from the specimen, i.e. against its normal.
-    const double v = servo_velocity(sp, sigma, area, walls[w].stiffness_sum, dt);
-    plane(e, w).velocity = -v * plane(e, w).normal;
-  };
-  drive_plane(top_, s.sigma_top, end_area, axial);
-  drive_plane(bottom_, s.sigma_bottom, end_area, axial);
   if (shape_ == Shape::kCylinder) {
     const double r = 0.5 * s.width;
     auto& cyl = std::get<CylinderWall>(walls[lateral_[0]].shape);
@@ -87,9 +94,26 @@ void Container::servo(Engine& e, const ContainerState& s, const ServoParams& lat
     for (int k = 0; k < 4; ++k) {
       const int w = lateral_[k];
       const double area = (k < 2 ? ly : lx) * s.height;
-      drive_plane(w, walls[w].normal_force / area, area, lateral);
+      drive_plane(e, w, walls[w].normal_force / area, area, lateral);
     }
   }
+}
+
+void Container::remove_lateral(Engine& e) const {
+  for (int w : lateral_) {
+    std::visit(
+        [&](auto& sh) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(sh)>, PlaneWall>) {
+            sh.point -= 10.0 * size_.maxCoeff() * sh.normal;
+            sh.velocity = Vec3::Zero();
+          } else {
+            sh.radius += 10.0 * size_.maxCoeff();
+            sh.radial_velocity = 0.0;
+          }
+        },
+        e.walls()[w].shape);
+  }
+  e.request_rebuild();
 }
 
 void Container::stop(Engine& e) const {

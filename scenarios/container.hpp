@@ -33,7 +33,11 @@ class Container {
   ContainerState measure(const Engine& e, double ball_volume) const;
   // Lateral and axial walls servoed towards their targets.
   void servo(Engine& e, const ContainerState& s, const ServoParams& lateral, const ServoParams& axial) const;
+  // Only the lateral walls (platens keep their velocities): triaxial confinement.
+  void servo_lateral(Engine& e, const ContainerState& s, const ServoParams& lateral) const;
   void stop(Engine& e) const;
+  // Move the lateral walls out of reach (UCS: no confinement).
+  void remove_lateral(Engine& e) const;
   int top() const { return top_; }
   int bottom() const { return bottom_; }
   const std::vector<int>& lateral() const { return lateral_; }

@@ -31,5 +31,6 @@ const std::map<std::string, ScenarioInfo>& scenario_registry();
 // Individual scenarios (one file each).
 int run_pack(RunContext& ctx);
 int run_granular_bench(RunContext& ctx);
+int run_compression(RunContext& ctx);
 
 }  // namespace rockdem

@@ -1,0 +1,161 @@
+#include "scenarios/compression_test.hpp"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "io/log.hpp"
+
+namespace rockdem {
+
+std::vector<std::string> curve_columns() {
+  return {"test", "sigma3", "step", "time", "strain_axial", "stress_axial", "strain_radial", "strain_volumetric",
+          "sigma_lateral", "cracks_tension", "cracks_shear", "bonds", "unbalanced_ratio"};
+}
+
+std::vector<std::string> crack_columns() {
+  return {"test", "time", "gid_a", "gid_b", "x", "y", "z", "nx", "ny", "nz", "mode", "fn", "fs", "radius"};
+}
+
+namespace {
+
+// Radial gauge: particles near the mantle at mid-height, their initial radial positions
+// replicated on every rank (a few thousand numbers), so the mean radial displacement can
+// be summed by whichever rank owns each particle later.
+class RadialGauge {
+ public:
+  RadialGauge(const Engine& e, double radius, double height, double rmax) {
+    const auto& p = e.particles();
+    std::vector<double> mine;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      const double rho = std::hypot(p.x[i].x(), p.x[i].y());
+      if (rho > radius - 2.5 * rmax && std::abs(p.x[i].z() - 0.5 * height) < 0.25 * height) {
+        mine.push_back(static_cast<double>(p.gid[i]));
+        mine.push_back(rho);
+      }
+    }
+    // Allgather through rank 0 and a broadcast (small).
+    std::vector<double> all = gather_to_root(e.comm(), mine);
+    long n = static_cast<long>(all.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, e.comm().comm);
+    all.resize(static_cast<std::size_t>(n));
+    MPI_Bcast(all.data(), static_cast<int>(n), MPI_DOUBLE, 0, e.comm().comm);
+    for (long k = 0; k + 1 < n; k += 2) {
+      rho0_[static_cast<GlobalId>(all[k])] = all[k + 1];
+      mean_rho0_ += all[k + 1];
+    }
+    if (!rho0_.empty()) mean_rho0_ /= static_cast<double>(rho0_.size());
+  }
+  // Mean radial strain of the gauge particles (collective).
+  double strain(const Engine& e) const {
+    const auto& p = e.particles();
+    double d = 0.0;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      const auto it = rho0_.find(p.gid[i]);
+      if (it != rho0_.end()) d += std::hypot(p.x[i].x(), p.x[i].y()) - it->second;
+    }
+    d = e.comm().sum(d);
+    return rho0_.empty() ? 0.0 : d / static_cast<double>(rho0_.size()) / mean_rho0_;
+  }
+
+ private:
+  std::map<GlobalId, double> rho0_;
+  double mean_rho0_ = 0.0;
+};
+
+void log_breaks(Engine& e, int test, CsvWriter& cracks) {
+  std::vector<double> mine;
+  for (const BondBreak& b : e.take_breaks())
+    mine.insert(mine.end(), {static_cast<double>(test), b.time, static_cast<double>(b.a), static_cast<double>(b.b),
+                             b.point.x(), b.point.y(), b.point.z(), b.normal.x(), b.normal.y(), b.normal.z(),
+                             b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs, b.radius});
+  const std::vector<double> all = gather_to_root(e.comm(), mine);
+  const std::size_t w = crack_columns().size();
+  for (std::size_t k = 0; k + w <= all.size(); k += w) cracks.row(std::vector<double>(all.begin() + k, all.begin() + k + w));
+}
+
+}  // namespace
+
+LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
+                               const LoadingSettings& ls, int test_index, CsvWriter& curve, CsvWriter& cracks) {
+  LoadingResult res;
+  res.sigma3 = sigma3;
+  e.take_breaks();
+  const GlobalStats g0 = e.stats();
+  const ServoParams lateral{sigma3, ls.servo_alpha, ls.servo_vmax};
+  Progress progress(fmt::format("test {} sigma3={:.3g} MPa", test_index, sigma3 / 1e6), 0, ls.progress_seconds);
+
+  // 1. Confinement: isotropic servo to sigma3, or remove the lateral wall for UCS (after
+  // taking the specimen's dimensions from it).
+  ContainerState c0 = box.measure(e, 1.0);
+  if (sigma3 > 0.0) {
+    for (long k = 0; k < ls.confine_steps_max; ++k) {
+      e.step();
+      const ContainerState cs = box.measure(e, 1.0);
+      box.servo(e, cs, lateral, lateral);
+      const double tol = ls.confine_tol * sigma3;
+      if (k % 50 == 0 && std::abs(cs.sigma_lateral - sigma3) < tol && std::abs(cs.sigma_top - sigma3) < tol &&
+          std::abs(cs.sigma_bottom - sigma3) < tol)
+        break;
+    }
+  } else {
+    box.remove_lateral(e);
+  }
+  box.stop(e);
+  if (sigma3 > 0.0) c0 = box.measure(e, 1.0);
+  const double h0 = c0.height, r0 = 0.5 * c0.width;
+  const double area0 = std::numbers::pi * r0 * r0;
+  RadialGauge gauge(e, r0, h0, rmax);
+
+  // 2. Axial loading at constant platen velocity.
+  std::get<PlaneWall>(e.walls()[box.top()].shape).velocity = Vec3(0, 0, -ls.platen_velocity);
+  std::get<PlaneWall>(e.walls()[box.bottom()].shape).velocity = Vec3(0, 0, ls.platen_velocity);
+  double ratio_sum = 0;
+  long ratio_n = 0;
+  bool past_peak = false;
+  double peak = 0;
+  const long start = e.step_index();
+  for (long k = 1; k <= ls.max_steps; ++k) {
+    e.step();
+    const ContainerState cs = box.measure(e, 1.0);
+    if (sigma3 > 0.0) {
+      box.servo_lateral(e, cs, lateral);
+      if (k > 100) res.confinement_error = std::max(res.confinement_error, std::abs(cs.sigma_lateral - sigma3) / sigma3);
+    }
+    if (k % ls.record_every != 0) continue;
+    const GlobalStats g = e.stats();
+    const double area = sigma3 > 0.0 ? std::numbers::pi * std::pow(0.5 * cs.width, 2) : area0;
+    const double sa = 0.5 * (e.walls()[box.top()].normal_force + e.walls()[box.bottom()].normal_force) / area;
+    const double ea = (h0 - cs.height) / h0;
+    const double er = sigma3 > 0.0 ? (0.5 * cs.width - r0) / r0 : gauge.strain(e);
+    res.curve.push_back({ea, sa, er});
+    const long ct = g.broken_tension - g0.broken_tension, csh = g.broken_shear - g0.broken_shear;
+    curve.row({static_cast<double>(test_index), sigma3, static_cast<double>(e.step_index()), e.time(), ea, sa, er,
+               ea - 2.0 * er, cs.sigma_lateral, static_cast<double>(ct), static_cast<double>(csh),
+               static_cast<double>(g.bonds), g.unbalanced_ratio()});
+    log_breaks(e, test_index, cracks);
+    if (sa > peak) peak = sa;
+    if (!past_peak) {
+      ratio_sum += g.unbalanced_ratio();
+      ++ratio_n;
+    }
+    if (peak > 0 && sa < 0.95 * peak) past_peak = true;
+    progress.update(e.step_index() - start, e.time(),
+                    fmt::format("strain {:.3e} stress {:.4g} MPa peak {:.4g} MPa cracks {}+{}", ea, sa / 1e6, peak / 1e6, ct, csh));
+    res.cracks_tension = ct;
+    res.cracks_shear = csh;
+    if ((past_peak && sa < ls.post_peak_fraction * peak) || ea > ls.max_strain) break;
+  }
+  box.stop(e);
+  res.steps = e.step_index() - start;
+  res.elastic = analyse_curve(res.curve);
+  res.mean_ratio = ratio_n ? ratio_sum / ratio_n : 0.0;
+  if (res.mean_ratio > ls.ratio_warn)
+    log::warn("test {}: mean unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
+              "quasi-static; lower test.platen_velocity", test_index, res.mean_ratio, ls.ratio_warn);
+  return res;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,48 @@
+#pragma once
+// One virtual lab test on a bonded cylinder (physics.md §10.3, §12): optional isotropic
+// confinement to sigma3 by servo walls, then strain-controlled axial loading by the two
+// rigid platens while the lateral servo holds sigma3 (triaxial) or with the lateral wall
+// removed (UCS, sigma3 = 0). Stops once the axial stress has fallen below a fraction of
+// its peak, or at a strain limit.
+#include <string>
+#include <vector>
+
+#include "io/csv.hpp"
+#include "scenarios/container.hpp"
+#include "scenarios/lab_analysis.hpp"
+#include "scenarios/progress.hpp"
+
+namespace rockdem {
+
+struct LoadingSettings {
+  double platen_velocity = 0.01;    // each platen [m/s]
+  double post_peak_fraction = 0.8;  // stop when stress < fraction * peak after the peak
+  double max_strain = 0.02;
+  double servo_alpha = 0.5, servo_vmax = 0.05;
+  double confine_tol = 0.01;        // relative, before axial loading starts
+  long confine_steps_max = 20000;
+  long record_every = 50;
+  long max_steps = 2'000'000;
+  double ratio_warn = 0.05;         // warn if the mean unbalanced ratio before the peak exceeds it
+  double progress_seconds = 10.0;
+};
+
+struct LoadingResult {
+  double sigma3 = 0;
+  std::vector<CurvePoint> curve;
+  ElasticResult elastic;
+  long cracks_tension = 0, cracks_shear = 0;  // during this test
+  double mean_ratio = 0;                      // mean unbalanced ratio before the peak
+  double confinement_error = 0;               // max |sigma_lateral - sigma3| / sigma3 while loading
+  long steps = 0;
+};
+
+// Runs one test on the specimen currently in the engine; writes curve rows to `curve`
+// (header from curve_columns()) and bond breaks to `cracks` (crack_columns()).
+LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
+                               const LoadingSettings& ls, int test_index, CsvWriter& curve, CsvWriter& cracks);
+
+std::vector<std::string> curve_columns();
+std::vector<std::string> crack_columns();
+
+}  // namespace rockdem
