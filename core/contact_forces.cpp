@@ -63,11 +63,25 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
   return tally;
 }
 
-double contact_force_sum(const PairList& pl) {
-  double sum = 0.0;
-  for (const ContactState& s : pl.state)
-    if (s.fn > 0.0) sum += std::sqrt(s.fn * s.fn + s.fs.squaredNorm());
-  return sum;
+ContactForceSum contact_force_sum(const PairList& pl) {
+  ContactForceSum out;
+  const bool bonds = pl.bond.size() == pl.state.size();
+  for (std::size_t k = 0; k < pl.state.size(); ++k) {
+    const ContactState& s = pl.state[k];
+    double fn = s.fn;
+    Vec3 fs = s.fs;
+    const bool bonded = bonds && pl.bond[k] >= 0;
+    if (bonded) {
+      // The bond's shear force lies in the same contact plane as the linear one.
+      fn += pl.bonds[pl.bond[k]].fn;
+      fs += pl.bonds[pl.bond[k]].fs;
+    }
+    if (s.fn > 0.0 || bonded) {
+      out.sum += std::sqrt(fn * fn + fs.squaredNorm());
+      ++out.count;
+    }
+  }
+  return out;
 }
 
 void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,

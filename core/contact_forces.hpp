@@ -45,10 +45,14 @@ struct BondBreak {
   double radius = 0.0;        // bond radius [m]
 };
 
-// Sum of |F_c| over touching ball-ball contacts, from the stored history: the linear
-// normal and shear parts are orthogonal, so |F| = sqrt(Fn^2 + |Fs|^2). Used on demand
-// (statistics), not in the force loop.
-double contact_force_sum(const PairList& pl);
+// Sum of |F_c| over force-carrying ball-ball contacts (touching, or bonded), linear and
+// bond parts together, from the stored state: normal and shear parts are orthogonal, so
+// |F| = sqrt(Fn^2 + |Fs|^2). Used on demand (statistics), not in the force loop.
+struct ContactForceSum {
+  double sum = 0.0;
+  long count = 0;
+};
+ContactForceSum contact_force_sum(const PairList& pl);
 
 // Ball-ball forces. Accumulates into p.f, p.t of both ends (ghost ends are reduced later).
 // Bonded pairs also get the parallel-bond force and moment (active whatever the gap);

@@ -227,17 +227,19 @@ GlobalStats Engine::stats() const {
   }
   long wall_contacts = 0;
   for (const WallLoad& L : loads_) wall_contacts += L.contacts;
+  const ContactForceSum cf = contact_force_sum(pairs_);
   std::vector<double> buf = {static_cast<double>(p_.n_owned),
                              static_cast<double>(tally_.touching),
                              static_cast<double>(wall_contacts),
-                             contact_force_sum(pairs_),
+                             cf.sum,
                              unbalanced_local_,
                              ke,
                              vol,
                              static_cast<double>(p_.n_ghost()),
                              static_cast<double>(intact_bonds()),
                              static_cast<double>(broken_tension_),
-                             static_cast<double>(broken_shear_)};
+                             static_cast<double>(broken_shear_),
+                             static_cast<double>(cf.count)};
   comm_.sum_in_place(buf);
   GlobalStats g;
   g.particles = std::lround(buf[0]);
@@ -251,6 +253,7 @@ GlobalStats Engine::stats() const {
   g.bonds = std::lround(buf[8]);
   g.broken_tension = std::lround(buf[9]);
   g.broken_shear = std::lround(buf[10]);
+  g.force_contacts = std::lround(buf[11]);
   return g;
 }
 

@@ -43,7 +43,7 @@ struct GlobalStats {
   long particles = 0;
   long contacts = 0;             // touching ball-ball contacts
   long wall_contacts = 0;
-  double contact_force_sum = 0;  // sum |F_c| over ball-ball contacts
+  double contact_force_sum = 0;  // sum |F_c| over force-carrying ball-ball contacts
   double unbalanced_sum = 0;     // sum |F_i + m g| over particles
   double kinetic = 0;            // translational + rotational kinetic energy [J]
   double ball_volume = 0;        // sum of 4/3 pi r^3 [m^3]
@@ -51,10 +51,11 @@ struct GlobalStats {
   long bonds = 0;                // intact parallel bonds
   long broken_tension = 0;       // bonds broken in tension since the start
   long broken_shear = 0;         // bonds broken in shear since the start
+  long force_contacts = 0;       // ball-ball contacts carrying force (touching or bonded)
   double unbalanced_ratio() const {
     // PFC's mechanical ratio: mean unbalanced force / mean contact force.
-    if (contacts == 0 || contact_force_sum == 0.0) return 0.0;
-    return (unbalanced_sum / std::max(1L, particles)) / (contact_force_sum / contacts);
+    if (force_contacts == 0 || contact_force_sum == 0.0) return 0.0;
+    return (unbalanced_sum / std::max(1L, particles)) / (contact_force_sum / force_contacts);
   }
   double coordination() const { return particles ? 2.0 * contacts / particles : 0.0; }
 };
@@ -113,6 +114,7 @@ class Engine {
   long step_index() const { return step_; }
   double dt() const { return dt_; }
   double halo_width() const { return halo_; }
+  HaloStats halo_stats() const { return halo_plan_.stats(); }
 
  private:
   void rebuild();

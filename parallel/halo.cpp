@@ -160,7 +160,9 @@ HaloStats HaloPlan::stats() const {
   for (std::size_t k = 0; k < ranks_.size(); ++k) {
     s.ghosts += static_cast<long>(recv_count_[k]);
     s.sent_per_step += static_cast<long>(send_[k].size() * packed_size(step_field));
+    s.reduced_per_step += static_cast<long>(recv_count_[k] * packed_size(reduce_field));
   }
+  s.neighbors = static_cast<int>(ranks_.size());
   return s;
 }
 

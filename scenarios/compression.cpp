@@ -137,7 +137,7 @@ int run_compression(RunContext& ctx) {
     for (const auto& r : results)
       tests += fmt::format("{}    {{\"sigma3_Pa\": {:.6g}, \"peak_Pa\": {:.6g}, \"peak_strain\": {:.6g}, "
                            "\"E_tangent50_Pa\": {:.6g}, \"E_secant50_Pa\": {:.6g}, \"poisson\": {:.4f}, "
-                           "\"cracks_tension\": {}, \"cracks_shear\": {}, \"mean_unbalanced_ratio\": {:.4g}, "
+                           "\"cracks_tension\": {}, \"cracks_shear\": {}, \"median_unbalanced_ratio\": {:.4g}, "
                            "\"confinement_error\": {:.4g}, \"steps\": {}}}",
                            tests.empty() ? "" : ",\n", r.sigma3, r.elastic.peak, r.elastic.peak_strain,
                            r.elastic.e_tangent, r.elastic.e_secant, r.elastic.poisson, r.cracks_tension,

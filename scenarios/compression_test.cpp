@@ -112,8 +112,7 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   // 2. Axial loading at constant platen velocity.
   std::get<PlaneWall>(e.walls()[box.top()].shape).velocity = Vec3(0, 0, -ls.platen_velocity);
   std::get<PlaneWall>(e.walls()[box.bottom()].shape).velocity = Vec3(0, 0, ls.platen_velocity);
-  double ratio_sum = 0;
-  long ratio_n = 0;
+  std::vector<double> ratios;  // unbalanced ratio at each curve point
   bool past_peak = false;
   double peak = 0;
   const long start = e.step_index();
@@ -137,10 +136,7 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
                static_cast<double>(g.bonds), g.unbalanced_ratio()});
     log_breaks(e, test_index, cracks);
     if (sa > peak) peak = sa;
-    if (!past_peak) {
-      ratio_sum += g.unbalanced_ratio();
-      ++ratio_n;
-    }
+    ratios.push_back(g.unbalanced_ratio());
     if (peak > 0 && sa < 0.95 * peak) past_peak = true;
     progress.update(e.step_index() - start, e.time(),
                     fmt::format("strain {:.3e} stress {:.4g} MPa peak {:.4g} MPa cracks {}+{}", ea, sa / 1e6, peak / 1e6, ct, csh));
@@ -151,9 +147,17 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   box.stop(e);
   res.steps = e.step_index() - start;
   res.elastic = analyse_curve(res.curve);
-  res.mean_ratio = ratio_n ? ratio_sum / ratio_n : 0.0;
+  // Quasi-static measure: the median ratio over the pre-peak points below 90 % of the peak
+  // (the cracking just before the peak is dynamic in any loading rate).
+  std::vector<double> pre;
+  for (std::size_t k = 0; k < res.curve.size() && res.curve[k].strain_axial <= res.elastic.peak_strain; ++k)
+    if (res.curve[k].stress_axial < 0.9 * res.elastic.peak) pre.push_back(ratios[k]);
+  if (!pre.empty()) {
+    std::nth_element(pre.begin(), pre.begin() + static_cast<long>(pre.size() / 2), pre.end());
+    res.mean_ratio = pre[pre.size() / 2];
+  }
   if (res.mean_ratio > ls.ratio_warn)
-    log::warn("test {}: mean unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
+    log::warn("test {}: median unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
               "quasi-static; lower test.platen_velocity", test_index, res.mean_ratio, ls.ratio_warn);
   return res;
 }

@@ -23,7 +23,7 @@ struct LoadingSettings {
   long confine_steps_max = 20000;
   long record_every = 50;
   long max_steps = 2'000'000;
-  double ratio_warn = 0.05;         // warn if the mean unbalanced ratio before the peak exceeds it
+  double ratio_warn = 0.02;         // warn if the median unbalanced ratio before the peak exceeds it
   double progress_seconds = 10.0;
 };
 
@@ -32,7 +32,7 @@ struct LoadingResult {
   std::vector<CurvePoint> curve;
   ElasticResult elastic;
   long cracks_tension = 0, cracks_shear = 0;  // during this test
-  double mean_ratio = 0;                      // mean unbalanced ratio before the peak
+  double mean_ratio = 0;                      // median unbalanced ratio below 90 % of the peak
   double confinement_error = 0;               // max |sigma_lateral - sigma3| / sigma3 while loading
   long steps = 0;
 };

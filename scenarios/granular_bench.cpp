@@ -69,13 +69,27 @@ int run_granular_bench(RunContext& ctx) {
   const std::string table = timing_report(e, secs, steps);
   const double rss = ctx.comm.sum(peak_rss_bytes() - rss0);
   const double rate = static_cast<double>(n) * steps / secs;
+  // Halo and balance figures for a weak-scaling model: per-rank owned and ghost counts,
+  // bytes exchanged per step (forward + reverse), neighbour ranks, loop-time imbalance.
+  const HaloStats hs = e.halo_stats();
+  const auto spread = [&](double v) {
+    return fmt::format("{{\"min\": {:.6g}, \"avg\": {:.6g}, \"max\": {:.6g}}}", ctx.comm.min(v),
+                       ctx.comm.sum(v) / ctx.comm.size, ctx.comm.max(v));
+  };
+  const double busy = e.timers().seconds(Phase::kContact) + e.timers().seconds(Phase::kIntegrate) +
+                      e.timers().seconds(Phase::kNeigh);
+  const std::string halo_json = fmt::format(
+      "\"owned\": {}, \"ghosts\": {}, \"bytes_per_step\": {}, \"neighbor_ranks\": {}, \"busy_seconds\": {}",
+      spread(static_cast<double>(e.particles().n_owned)), spread(static_cast<double>(hs.ghosts)),
+      spread(8.0 * static_cast<double>(hs.sent_per_step + hs.reduced_per_step)), spread(static_cast<double>(hs.neighbors)),
+      spread(busy));
   if (ctx.comm.root()) {
     log::info("{}", table);
     const std::string json = fmt::format(
         "{{\"code\": \"rockdem\", \"workload\": \"W1\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
         "\"seconds\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"per_core\": {:.6g}, "
-        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}}}\n",
-        n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds);
+        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}, {}}}\n",
+        n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds, halo_json);
     write_text_atomic(ctx.out / "bench.json", json);
     log::info("W1: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle",
               n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n);

@@ -1,16 +1,23 @@
-// rockdem command line: `rockdem run [FILE.toml] [--set key=value]...`.
-// Exit codes: 0 success, 2 bad input (configuration or usage), 1 runtime failure.
+// rockdem command line: `rockdem run [FILE.toml] [--set key=value]... [--restart latest|PATH]`,
+// `rockdem info CHECKPOINT.h5`.
+// Exit codes: 0 success, 2 bad input (configuration, usage, or an unusable checkpoint),
+// 1 runtime failure, 75 stopped by SIGTERM/SIGINT or the wall-time budget after writing a
+// checkpoint (continue with --restart latest).
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include <fmt/format.h>
 
+#include "io/checkpoint.hpp"
+#include "io/checkpointer.hpp"
 #include "io/config.hpp"
 #include "io/log.hpp"
 #include "io/run_info.hpp"
+#include "io/stop_signal.hpp"
 #include "rockdem_version.hpp"
 #include "scenarios/default_config.hpp"
 #include "scenarios/scenario.hpp"
@@ -20,7 +27,7 @@ using namespace rockdem;
 namespace {
 
 int run_command(const Comm& comm, const std::string& file, const std::vector<std::string>& sets,
-                const std::string& output_override, const std::string& command_line) {
+                const std::string& output_override, const std::string& command_line, const std::string& restart) {
   Config cfg = file.empty() ? Config::from_string(kDefaultConfig, "<embedded default: examples/pack_specimen.toml>")
                             : Config::from_file(file);
   for (const auto& s : sets) cfg.set(s);
@@ -33,15 +40,47 @@ int run_command(const Comm& comm, const std::string& file, const std::vector<std
     throw ConfigError(fmt::format("{}: key 'run.scenario': unknown scenario '{}' (known: {})", cfg.source(),
                                   scenario, names));
   }
+  if (!restart.empty() && !it->second.restartable)
+    throw ConfigError(fmt::format("--restart: scenario '{}' cannot continue from a checkpoint", scenario));
   std::string out = cfg.get_string("run.output", "out/" + scenario);
   if (!output_override.empty()) out = output_override;
   const auto seed = static_cast<std::uint64_t>(cfg.get_int("run.seed", 1, Range::non_negative()));
   make_output_dir(comm, out);
-  RunContext ctx{comm, cfg, out, seed, command_line};
+  RunContext ctx{comm, cfg, out, seed, command_line, restart};
   return it->second.run(ctx);
 }
 
 }  // namespace
+
+// `rockdem info FILE.h5`: what a checkpoint holds, after checking every dataset's checksum.
+int info_command(const Comm& comm, const std::string& path, bool verify) {
+  const CheckpointSummary s = read_checkpoint_summary(comm, path, verify);
+  if (!comm.root()) return 0;
+  std::string out = fmt::format("rockdem checkpoint {} ({:.3f} MB, layout version {})\n", s.path, s.file_bytes / 1e6,
+                                s.layout_version);
+  out += fmt::format("  written by rockdem {} (git {}) on {} ranks, {}\n", s.code_version, s.git_revision, s.ranks,
+                     s.created);
+  out += fmt::format("  scenario {}: step {}, time {:.9g} s, dt {:.6g} s, seed {}\n", s.scenario, s.step, s.time, s.dt,
+                     s.seed);
+  out += fmt::format("  particles {}, contacts {}, bonds {}, walls {}\n", s.particles, s.contacts, s.bonds,
+                     s.walls.size());
+  std::string state;
+  for (const auto& [k, v] : s.state.values) state += fmt::format("{}{} = {:.10g}", state.empty() ? "" : ", ", k, v);
+  out += fmt::format("  scenario state: {}\n", state.empty() ? "(none)" : state);
+  out += "  walls:\n";
+  for (const auto& w : s.walls) out += fmt::format("    {}\n", w);
+  out += fmt::format("  datasets ({}):\n", s.verified ? "every checksum verified" : "checksums not verified");
+  for (const auto& d : s.datasets) {
+    std::string dims = d.dims.empty() ? "scalar" : fmt::format("{}", fmt::join(d.dims, " x "));
+    out += fmt::format("    {:<30} {:<8} {:<14} crc32 {:08x}  offset {}\n", d.name, d.type, dims, d.crc, d.offset);
+  }
+  out += "  configuration (resolved):\n";
+  std::string line;
+  std::istringstream cfg(s.config_toml);
+  while (std::getline(cfg, line)) out += "    " + line + "\n";
+  std::cout << out << std::flush;
+  return 0;
+}
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
@@ -63,6 +102,16 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "Override a key: --set pack.porosity=0.38 (repeatable)");
   run->add_option("--output,-o", output, "Output folder (overrides run.output)");
   run->add_flag("--quiet,-q", quiet, "Only warnings and errors");
+  std::string restart;
+  run->add_option("--restart", restart,
+                  "Continue from a checkpoint: 'latest' (the newest in checkpoint.dir) or a checkpoint file; "
+                  "the configuration may differ only in run.output, output.*, checkpoint.* and the step limits");
+  auto* info_cmd = app.add_subcommand("info", "Print what a checkpoint file holds (step, time, counts, walls, "
+                                          "configuration) after checking its checksums");
+  std::string info_file;
+  bool no_verify = false;
+  info_cmd->add_option("file", info_file, "Checkpoint file (.h5)")->required();
+  info_cmd->add_flag("--no-verify", no_verify, "Skip reading every dataset to check its checksum");
   auto* list = app.add_subcommand("scenarios", "List the scenarios run.scenario can name");
   auto* show = app.add_subcommand("default-config", "Print the embedded default scenario file");
 
@@ -81,8 +130,11 @@ int main(int argc, char** argv) {
       for (const auto& [name, info] : scenario_registry()) log::info("{:<16} {}", name, info.summary);
     } else if (show->parsed()) {
       if (comm.root()) std::cout << kDefaultConfig;
+    } else if (info_cmd->parsed()) {
+      rc = info_command(comm, info_file, !no_verify);
     } else if (run->parsed()) {
-      rc = run_command(comm, file, sets, output, command_line);
+      install_stop_signal_handlers();
+      rc = run_command(comm, file, sets, output, command_line, restart);
     }
   } catch (const ConfigError& e) {
     // Configuration is parsed identically on every rank, so every rank lands here: report once.

@@ -39,12 +39,12 @@ PackSettings read_pack_settings(Config& cfg) {
   return s;
 }
 
-PackRecorder::PackRecorder(RunContext& ctx, Engine& e, const Container& box)
+PackRecorder::PackRecorder(RunContext& ctx, Engine& e, const Container& box, long resume_after_step)
     : e_(e),
       csv_((ctx.out / "timeseries.csv").string(),
            {"step", "time", "dt", "stage", "porosity", "coordination", "unbalanced_ratio", "sigma_lateral",
             "sigma_top", "sigma_bottom", "width", "height", "kinetic", "contacts", "wall_contacts", "rebuilds"},
-           ctx.comm.root()),
+           ctx.comm.root(), static_cast<double>(resume_after_step)),
       progress_("pack", 0, 10.0) {}
 
 void PackRecorder::record(int stage, const ContainerState& cs, const GlobalStats& g) {
@@ -67,11 +67,15 @@ void set_radius_scale(Engine& e, const ParticleSpec& spec, double scale, std::ui
   e.request_rebuild();  // radii, masses and cut-offs of ghosts and lists changed
 }
 
-// Run up to max_steps, checking every check_every steps; stops when done(state, stats).
-template <class Done, class Steer>
-bool cycle(Engine& e, const Container& box, int stage, long max_steps, const PackSettings& ps, PackRecorder& rec,
-           SnapshotSeries& snaps, Done done, Steer steer) {
-  const long start = e.step_index();
+enum class CycleEnd { kDone, kLimit, kStopped };
+
+// Run up to max_steps (of which `done_before` were taken before a restart), checking every
+// check_every steps; ends when done(state, stats). After each step's steering the state is
+// consistent: the checkpointer may write it (save(steps done)) or stop the run.
+template <class Done, class Steer, class Save>
+CycleEnd cycle(Engine& e, const Container& box, int stage, long max_steps, const PackSettings& ps, PackRecorder& rec,
+               SnapshotSeries& snaps, Done done, Steer steer, long done_before, Checkpointer* ck, Save save) {
+  const long start = e.step_index() - done_before;
   while (e.step_index() - start < max_steps) {
     e.step();
     const long k = e.step_index();
@@ -85,30 +89,72 @@ bool cycle(Engine& e, const Container& box, int stage, long max_steps, const Pac
       rec.progress().update(k, e.time(),
                             fmt::format("stage {} porosity {:.4f} Z {:.2f} ratio {:.2e} sigma {:.3g} Pa", stage,
                                         cs.porosity, g.coordination(), g.unbalanced_ratio(), cs.mean_stress()));
-      if (check && done(cs, g)) return true;
+      if (check && done(cs, g)) return CycleEnd::kDone;
     }
     steer();
+    if (ck && ck->maybe_write(e, [&] { return save(e.step_index() - start); })) return CycleEnd::kStopped;
   }
-  return false;
+  return CycleEnd::kLimit;
 }
 
 }  // namespace
 
+ScenarioState PackPosition::to_state(double scale0) const {
+  ScenarioState s;
+  s.set("pack.stage", stage);
+  s.set("pack.growth", growth);
+  s.set("pack.steps_done", static_cast<double>(steps_done));
+  s.set("pack.converged", converged ? 1.0 : 0.0);
+  s.set("pack.scale0", scale0);
+  return s;
+}
+
+PackPosition PackPosition::from_state(const ScenarioState& s) {
+  PackPosition p;
+  p.stage = static_cast<int>(s.get("pack.stage"));
+  p.growth = static_cast<int>(s.get("pack.growth"));
+  p.steps_done = static_cast<long>(s.get("pack.steps_done"));
+  p.converged = s.get("pack.converged") != 0.0;
+  if (p.stage < 1 || p.stage > 4 || p.growth < 0 || p.steps_done < 0)
+    throw CheckpointError(fmt::format("pack: the checkpoint's scenario position (stage {}, growth {}, {} steps) is "
+                                      "invalid", p.stage, p.growth, p.steps_done));
+  return p;
+}
+
 PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& spec, const PackSettings& ps,
-                           double scale0, std::uint64_t seed, PackRecorder& rec, SnapshotSeries& snaps) {
+                           double scale0, std::uint64_t seed, PackRecorder& rec, SnapshotSeries& snaps,
+                           Checkpointer* ck, const PackPosition& from) {
   PackResult res;
   auto never = [](const ContainerState&, const GlobalStats&) { return false; };
   auto nothing = [] {};
+  // The checkpointed position while inside stage `stage` (growth step `growth`).
+  auto at = [&](int stage, int growth, bool converged) {
+    return [=](long steps_done) { return PackPosition{stage, growth, steps_done, converged}.to_state(scale0); };
+  };
+  PackPosition pos = from;
   // Stage 1: radius expansion in equal steps of the scale.
-  for (int k = 1; k <= ps.growth_stages; ++k) {
-    set_radius_scale(e, spec, scale0 + (1.0 - scale0) * k / ps.growth_stages, seed);
-    cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, nothing);
+  if (pos.stage == 1) {
+    for (int k = pos.growth; k <= ps.growth_stages; ++k) {
+      const long before = k == pos.growth ? pos.steps_done : 0;
+      // A restart inside growth step k has its radii already (they are in the checkpoint).
+      if (before == 0) set_radius_scale(e, spec, scale0 + (1.0 - scale0) * k / ps.growth_stages, seed);
+      if (cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, nothing, before, ck, at(1, k, false)) ==
+          CycleEnd::kStopped)
+        return {false, true};
+    }
+    pos = {2, 0, 0, false};
   }
   // Stage 2: cycle to equilibrium at the true radii.
-  auto settled = [&](const ContainerState&, const GlobalStats& g) { return g.unbalanced_ratio() < ps.ratio_tol; };
-  res.converged = cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, nothing);
+  if (pos.stage == 2) {
+    auto settled = [&](const ContainerState&, const GlobalStats& g) { return g.unbalanced_ratio() < ps.ratio_tol; };
+    const CycleEnd end = cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, nothing, pos.steps_done, ck,
+                               at(2, 0, false));
+    if (end == CycleEnd::kStopped) return {false, true};
+    pos = {3, 0, 0, end == CycleEnd::kDone};
+  }
+  res.converged = pos.converged;
   // Stage 3: servo the walls to the isotropic stress.
-  if (ps.stress > 0.0) {
+  if (pos.stage == 3 && ps.stress > 0.0) {
     const ServoParams sp{ps.stress, ps.servo_alpha, ps.servo_vmax};
     auto within = [&](const ContainerState& cs, const GlobalStats& g) {
       const double tol = ps.stress_tol * ps.stress;
@@ -119,7 +165,10 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
       const ContainerState cs = box.measure(e, 1.0);  // volume-free quantities only
       box.servo(e, cs, sp, sp);
     };
-    res.converged = cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, steer);
+    const CycleEnd end = cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, steer, pos.steps_done, ck,
+                               at(3, 0, pos.converged));
+    if (end == CycleEnd::kStopped) return {false, true};
+    res.converged = end == CycleEnd::kDone;
     box.stop(e);
   }
   const GlobalStats g = e.stats();

@@ -1,6 +1,7 @@
 #pragma once
 // The stages of specimen genesis (grow, settle, servo) and their recorder, shared by
 // `pack` and later by the bonded-specimen genesis.
+#include "io/checkpointer.hpp"
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
 #include "scenarios/container.hpp"
@@ -31,10 +32,11 @@ struct PackSettings {
 
 PackSettings read_pack_settings(Config& cfg);
 
-// Writes timeseries.csv rows and the progress line.
+// Writes timeseries.csv rows and the progress line. resume_after_step >= 0: a restart from
+// a checkpoint at that step keeps the file's rows up to it and appends.
 class PackRecorder {
  public:
-  PackRecorder(RunContext& ctx, Engine& e, const Container& box);
+  PackRecorder(RunContext& ctx, Engine& e, const Container& box, long resume_after_step = -1);
   void record(int stage, const ContainerState& cs, const GlobalStats& g);
   Progress& progress() { return progress_; }
   double elapsed() const { return progress_.elapsed(); }
@@ -47,9 +49,26 @@ class PackRecorder {
 
 struct PackResult {
   bool converged = false;
+  bool stopped = false;  // a signal or the wall-time budget stopped it (checkpoint written)
 };
 
+// Where the genesis is, saved in checkpoints as scenario values so that a restart resumes
+// in the middle of a stage: stage 1 = radius growth (step `growth` of growth_stages),
+// 2 = cycling to equilibrium, 3 = servo, 4 = finished; `steps_done` steps of the current
+// stage (growth step) have been taken. `converged`: the settle stage's result.
+struct PackPosition {
+  int stage = 1;
+  int growth = 1;
+  long steps_done = 0;
+  bool converged = false;
+  ScenarioState to_state(double scale0) const;
+  static PackPosition from_state(const ScenarioState& s);
+};
+
+// Runs the stages from `from` (default: the beginning). With a Checkpointer, calls its
+// maybe_write after every step; when it asks to stop, returns with stopped = true.
 PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& spec, const PackSettings& ps,
-                           double scale0, std::uint64_t seed, PackRecorder& rec, SnapshotSeries& snaps);
+                           double scale0, std::uint64_t seed, PackRecorder& rec, SnapshotSeries& snaps,
+                           Checkpointer* ck = nullptr, const PackPosition& from = {});
 
 }  // namespace rockdem

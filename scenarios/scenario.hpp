@@ -18,12 +18,14 @@ struct RunContext {
   std::filesystem::path out;   // output folder (created)
   std::uint64_t seed = 1;
   std::string command_line;
+  std::string restart = {};    // --restart: "latest", a checkpoint path, or empty
 };
 
 struct ScenarioInfo {
   std::string summary;
   // Reads its configuration, runs, returns the process exit code.
   int (*run)(RunContext&);
+  bool restartable = false;  // understands RunContext::restart (checkpoints)
 };
 
 const std::map<std::string, ScenarioInfo>& scenario_registry();
