@@ -23,6 +23,7 @@ if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "rockdem needs a parallel (MPI) HDF5: apt-get install libhdf5-openmpi-dev")
 endif()
 find_package(METIS REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 checksums of checkpoint datasets
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -63,7 +64,7 @@ target_compile_definitions(rockdem_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_M
 file(GLOB ROCKDEM_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
 add_library(rockdem_io STATIC ${ROCKDEM_IO_SRC})
 target_include_directories(rockdem_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} rockdem_warnings)
+target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB rockdem_warnings)
 
 # scenarios/: the experiments and the command line.
 file(GLOB ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)

@@ -1,5 +1,7 @@
 #include "io/csv.hpp"
 
+#include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <utility>
 
@@ -7,9 +9,26 @@
 
 namespace rockdem {
 
-CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, bool active)
+CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, bool active, double resume_after)
     : columns_(std::move(columns)) {
   if (!active) return;
+  const std::string header = fmt::format("{}", fmt::join(columns_, ","));
+  if (resume_after >= 0.0) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<std::string> keep;
+    if (in && std::getline(in, line) && line == header) {
+      while (std::getline(in, line))
+        if (!line.empty() && std::strtod(line.c_str(), nullptr) <= resume_after) keep.push_back(line);
+      in.close();
+      f_ = std::fopen(path.c_str(), "w");
+      if (!f_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
+      std::fputs((header + "\n").c_str(), f_);
+      for (const auto& l : keep) std::fputs((l + "\n").c_str(), f_);
+      std::fflush(f_);
+      return;
+    }
+  }
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
   std::fputs(fmt::format("{}\n", fmt::join(columns_, ",")).c_str(), f_);

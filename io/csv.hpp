@@ -12,7 +12,9 @@ class CsvWriter {
  public:
   CsvWriter() = default;
   // Only the rank with `active` true opens the file; others ignore all calls.
-  CsvWriter(const std::string& path, std::vector<std::string> columns, bool active);
+  // resume_after >= 0 (a restart from a checkpoint at that step): an existing file with the
+  // same header keeps its rows whose first column is <= resume_after and is appended to.
+  CsvWriter(const std::string& path, std::vector<std::string> columns, bool active, double resume_after = -1.0);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "io/h5_util.hpp"
 #include "rockdem_version.hpp"
 
 namespace rockdem {
@@ -29,20 +30,8 @@ constexpr std::array<std::string_view, 6> kSnapshotFields{
 // ---------------------------------------------------------------------------------------
 // HDF5 plumbing: failures become exceptions naming the file and the call.
 
-// The innermost message on HDF5's error stack is usually the concrete cause (errno text,
-// "file exists", ...), which the outer API messages only paraphrase.
-std::string innermost_hdf5_error() {
-  std::string msg;
-  auto take_first = [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
-    if (e->desc) *static_cast<std::string*>(out) = e->desc;
-    return 1;  // stop: the upward walk starts at the innermost entry
-  };
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_first, &msg);
-  return msg;
-}
-
 [[noreturn]] void fail(const std::string& path, std::string_view what) {
-  const std::string cause = innermost_hdf5_error();
+  const std::string cause = h5::innermost_error();
   throw std::runtime_error(fmt::format("snapshot {}: {} failed{}{}", path, what,
                                        cause.empty() ? "" : ": ", cause));
 }
@@ -53,53 +42,10 @@ hid_t check(hid_t id, const std::string& path, std::string_view what) {
   return id;
 }
 
-// Owns one hid_t and closes it with the matching H5?close; closing on unwind keeps a
-// failed snapshot from leaking the file handle (which would block rewriting that file).
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*closer)(hid_t)) : id_(id), close_(closer) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-  // Close now and report the status (a destructor can only swallow it).
-  herr_t close() {
-    const hid_t id = std::exchange(id_, H5I_INVALID_HID);
-    return id >= 0 ? close_(id) : 0;
-  }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-// HDF5 prints its whole error stack to stderr by default, once per rank; our exception
-// carries the message instead. Restores the previous handler so other code is unaffected.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
-  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// Memory and (explicitly little-endian) file types for each element type in the table.
+using h5::Handle;
 template <class T>
 std::pair<hid_t, hid_t> hdf5_types() {
-  if constexpr (std::is_same_v<T, double>) return {H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
-  else if constexpr (std::is_same_v<T, std::int64_t>) return {H5T_NATIVE_INT64, H5T_STD_I64LE};
-  else if constexpr (std::is_same_v<T, std::int32_t>) return {H5T_NATIVE_INT32, H5T_STD_I32LE};
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return {H5T_NATIVE_UINT32, H5T_STD_U32LE};
-  else static_assert(!sizeof(T), "no HDF5 type for this field element");
+  return h5::types<T>();
 }
 
 // This rank's rows [offset, offset + count) of a global array of `total` rows.
@@ -343,7 +289,7 @@ std::string SnapshotSeries::write(const Comm& comm, const ParticleStore& p, long
   const Block block{static_cast<hsize_t>(comm.exscan(n)), static_cast<hsize_t>(n),
                     static_cast<hsize_t>(comm.sum(n))};
   const std::string h5_error = error_of([&] {
-    QuietHdf5Errors quiet;
+    h5::QuietErrors quiet;
     write_h5(path, comm, p, step, time, block);
   });
   throw_if_any_failed(comm, h5_error);

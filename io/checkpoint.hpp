@@ -1,0 +1,157 @@
+#pragma once
+// Checkpoints: the complete state of a run in one parallel-HDF5 file per save, written
+// collectively by all ranks, from which `rockdem run FILE.toml --restart PATH` continues on
+// any rank count. Nothing a restart needs is recomputed from the configuration.
+//
+// File layout (layout version kCheckpointLayoutVersion; `rockdem info FILE.h5` prints it,
+// h5dump reads it). Particle-indexed arrays are global, sorted by global id; every dataset
+// carries an attribute `crc32` (see io/checksum.hpp) that readers check.
+//
+//   /                      attributes: format = "rockdem checkpoint", layout_version,
+//                          rockdem_version, git_revision, created, scenario, step, time,
+//                          particles, contacts, bonds, walls, ranks (that wrote it),
+//                          checksum (how the crc32 attributes are computed)
+//   /particles/<field>     every field_table() field with persist = true (gid, position,
+//                          velocity, angular_velocity, radius, mass, inertia, temperature,
+//                          flags, ...), N rows (N x 3 for vectors)
+//   /contacts/count        N uint32: history entries of particle k (gid order)
+//   /contacts/partner      M int64: partner gid, or -(wall + 1) for a wall contact
+//   /contacts/shear_force  M x 3, /contacts/normal_force M      (ContactState)
+//   /bonds/count           N uint32: intact bonds owned by particle k (the lower gid)
+//   /bonds/partner         B int64: the higher-gid end
+//   /bonds/shear_force, twist_moment, bend_moment (B x 3), normal_force, radius, kn, ks,
+//          tensile_strength, cohesion (B), status (B uint8)           (BondState)
+//   /walls/name, shape (0 plane, 1 cylinder), point, direction, velocity, radius,
+//          radial_velocity, fric, force, normal_force, contacts, stiffness_sum,
+//          temperature (NaN = none), moved_since_build       one row per wall, in order
+//   /engine/time, dt, step, seed (the counter-based RNG's whole state), counters
+//          (rebuilds, dangerous, repartitions, migrated), domain (2 x 3: lo, hi)
+//   /decomposition/owner_map (cell -> rank), dims (3), ranks (1)
+//   /scenario/name, value  the scenario's named values (stage, steps done in it, ...)
+//   /config/resolved       the resolved configuration (TOML text)
+//
+// Writing goes to PATH.tmp, which is closed, re-opened and checked against its checksums
+// before it is renamed to PATH, so a crash or kill during a write never touches an
+// existing checkpoint. Reading refuses (CheckpointError -> exit code 2) a file that is
+// missing, truncated, corrupt (HDF5 metadata checksums, then ours), of another layout
+// version, or inconsistent, with a message naming the file and the problem.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "io/config.hpp"
+#include "parallel/engine.hpp"
+
+namespace rockdem {
+
+// Bump whenever a dataset is added, removed, renamed or changes meaning or type.
+inline constexpr int kCheckpointLayoutVersion = 1;
+
+// A checkpoint that cannot be used: bad input, exit code 2 (a ConfigError for main.cpp).
+class CheckpointError : public ConfigError {
+ public:
+  using ConfigError::ConfigError;
+};
+
+// The scenario's own position (stage, steps done in the stage, ...), as named numbers.
+struct ScenarioState {
+  std::map<std::string, double> values;
+  void set(const std::string& key, double v) { values[key] = v; }
+  bool has(const std::string& key) const { return values.count(key) != 0; }
+  double get(const std::string& key) const;  // throws CheckpointError if absent
+};
+
+// What a checkpoint holds beyond the engine.
+struct CheckpointMeta {
+  std::string scenario;
+  std::string config_toml;  // the resolved configuration
+  std::uint64_t seed = 0;
+  ScenarioState state;
+};
+
+struct CheckpointWriteReport {
+  std::string path;
+  std::uint64_t bytes = 0;  // file size
+  double seconds = 0;       // total
+  double gather_seconds = 0, write_seconds = 0, verify_seconds = 0, sync_seconds = 0;
+};
+
+// Collective. Writes `path` (through `path`.tmp, verified, renamed; the folder must exist)
+// from the engine's current state, then requests a neighbour rebuild on the next step, so
+// that the run and a restart from this file (which rebuilds on its first step) continue
+// identically. `fsync`: flush the file and the folder to disk before and after the rename.
+// Throws std::runtime_error on every rank if any rank failed; an existing `path` is then
+// untouched.
+CheckpointWriteReport write_checkpoint(Engine& e, const CheckpointMeta& meta, const std::string& path,
+                                       bool fsync = true);
+
+struct CheckpointDataset {
+  std::string name;  // "/particles/position"
+  std::vector<std::uint64_t> dims;
+  std::string type;  // "float64", "int64", "uint32", "uint8", "string"
+  std::uint32_t crc = 0;
+  std::uint64_t offset = 0;  // byte offset of the data in the file (0 if none)
+};
+
+struct CheckpointSummary {
+  std::string path;
+  int layout_version = 0;
+  std::string code_version, git_revision, created, scenario;
+  long step = 0;
+  double time = 0, dt = 0;
+  std::uint64_t seed = 0;
+  int ranks = 0;
+  long particles = 0, contacts = 0, bonds = 0;
+  std::vector<std::string> walls;  // one descriptive line per wall
+  ScenarioState state;
+  std::string config_toml;
+  std::vector<CheckpointDataset> datasets;
+  std::uint64_t file_bytes = 0;
+  bool verified = false;  // every dataset's checksum was checked
+};
+
+// Collective over `comm`. Reads the header, the small datasets (each checked against its
+// checksum) and the list of datasets; with `verify_all`, also reads every dataset and
+// checks its checksum. Throws CheckpointError on every rank for an unusable file.
+CheckpointSummary read_checkpoint_summary(const Comm& comm, const std::string& path, bool verify_all);
+
+struct RestoreReport {
+  CheckpointMeta meta;
+  long step = 0;
+  double time = 0;
+  long particles = 0;
+  int ranks_written = 0;
+  bool same_partition = false;  // the saved cell -> rank map was reused (bit-for-bit restart)
+  std::uint64_t bytes = 0;
+  double seconds = 0;
+};
+
+// Collective. `e` must hold no particles yet, have its settings from a configuration that
+// check_restart_config accepted, and the same walls (names and shapes, in order) as the
+// run that wrote the file. Reads every dataset (checked against its checksum), fills the
+// particles, history, bonds and walls, sets the domain and calls Engine::restore with the
+// saved partition when the rank count is the same (else METIS repartitions).
+RestoreReport restore_checkpoint(Engine& e, const std::string& path);
+
+// Keys a restart may change (run length, output cadence, where things go): exact keys,
+// or "table.*" for a whole table.
+const std::vector<std::string>& restart_overridable_keys();
+bool restart_key_overridable(std::string_view key);
+// Throws CheckpointError naming `path` and every key outside restart_overridable_keys()
+// whose resolved value differs between the checkpoint and the restart (or exists in only
+// one of them).
+void check_restart_config(const std::string& path, const std::string& checkpoint_toml,
+                          const std::string& restart_toml);
+
+// checkpoint_<step, 10 digits>.h5
+std::string checkpoint_file_name(long step);
+// Complete checkpoints (checkpoint_<step>.h5, not the .tmp of a write in progress) in
+// `dir`, sorted by step.
+std::vector<std::pair<long, std::string>> list_checkpoints(const std::string& dir);
+// The newest of them; throws CheckpointError if there is none.
+std::string latest_checkpoint(const std::string& dir);
+
+}  // namespace rockdem
