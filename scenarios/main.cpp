@@ -27,10 +27,12 @@ using namespace rockdem;
 namespace {
 
 int run_command(const Comm& comm, const std::string& file, const std::vector<std::string>& sets,
-                const std::string& output_override, const std::string& command_line, const std::string& restart) {
+                const std::string& output_override, const std::string& command_line, const std::string& restart,
+                const std::string& force_scenario = {}) {
   Config cfg = file.empty() ? Config::from_string(kDefaultConfig, "<embedded default: examples/pack_specimen.toml>")
                             : Config::from_file(file);
   for (const auto& s : sets) cfg.set(s);
+  if (!force_scenario.empty()) cfg.set("run.scenario=" + force_scenario);
   const std::string scenario = cfg.get_string("run.scenario", "pack");
   const auto& reg = scenario_registry();
   const auto it = reg.find(scenario);
@@ -112,6 +114,14 @@ int main(int argc, char** argv) {
   bool no_verify = false;
   info_cmd->add_option("file", info_file, "Checkpoint file (.h5)")->required();
   info_cmd->add_flag("--no-verify", no_verify, "Skip reading every dataset to check its checksum");
+  auto* cal = app.add_subcommand("calibrate", "Search micro-parameters that reproduce macro targets ([calibrate] "
+                                              "table: E, UCS, friction_angle, poisson, tolerance) with compression "
+                                              "tests; exit code 3 if not converged");
+  std::string cal_file;
+  cal->add_option("file", cal_file, "Scenario file (TOML) of a compression lab")->required()->check(CLI::ExistingFile);
+  cal->add_option("--set", sets, "Override a key (repeatable)");
+  cal->add_option("--output,-o", output, "Output folder (overrides run.output)");
+  cal->add_flag("--quiet,-q", quiet, "Only warnings and errors");
   auto* list = app.add_subcommand("scenarios", "List the scenarios run.scenario can name");
   auto* show = app.add_subcommand("default-config", "Print the embedded default scenario file");
 
@@ -135,6 +145,8 @@ int main(int argc, char** argv) {
     } else if (run->parsed()) {
       install_stop_signal_handlers();
       rc = run_command(comm, file, sets, output, command_line, restart);
+    } else if (cal->parsed()) {
+      rc = run_command(comm, cal_file, sets, output, command_line, {}, "calibrate");
     }
   } catch (const ConfigError& e) {
     // Configuration is parsed identically on every rank, so every rank lands here: report once.

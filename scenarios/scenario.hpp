@@ -34,5 +34,6 @@ const std::map<std::string, ScenarioInfo>& scenario_registry();
 int run_pack(RunContext& ctx);
 int run_granular_bench(RunContext& ctx);
 int run_compression(RunContext& ctx);
+int run_calibrate(RunContext& ctx);
 
 }  // namespace rockdem

@@ -6,6 +6,7 @@ const std::map<std::string, ScenarioInfo>& scenario_registry() {
   static const std::map<std::string, ScenarioInfo> registry{
       {"pack", {"pack and settle a cylindrical specimen (radius expansion + servo walls)", &run_pack, true}},
       {"compression", {"bonded cylinder: UCS and triaxial tests, E, nu, UCS, Mohr-Coulomb c and phi", &run_compression}},
+      {"calibrate", {"search micro-parameters for macro targets (E, UCS, phi, nu) with compression tests", &run_calibrate}},
       {"granular_bench", {"W1 benchmark: time a dense packed granular workload", &run_granular_bench}},
   };
   return registry;

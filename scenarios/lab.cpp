@@ -1,0 +1,131 @@
+#include "scenarios/lab.hpp"
+
+#include <fmt/format.h>
+
+#include "io/log.hpp"
+#include "scenarios/material_config.hpp"
+
+namespace rockdem {
+
+LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
+  LabSetup s;
+  s.spec = read_particle_spec(cfg);
+  s.engine = read_engine_settings(cfg);
+  s.pack = read_pack_settings(cfg);
+  s.micro.bond = read_bond_params(cfg, seed);
+  s.micro.emod = s.engine.contact.emod;
+  s.micro.kratio = s.engine.contact.kratio;
+  s.micro.fric = s.engine.contact.fric;
+  s.confinements = cfg.get_double_list("test.confinements", {0.0}, Range::non_negative());
+  if (s.confinements.empty())
+    throw ConfigError(fmt::format("{}: key 'test.confinements': give at least one value", cfg.source()));
+  auto& l = s.loading;
+  l.platen_velocity = cfg.get_double("test.platen_velocity", l.platen_velocity, Range::positive());
+  l.post_peak_fraction = cfg.get_double("test.post_peak_fraction", l.post_peak_fraction, {0.0, 1.0, false, false});
+  l.max_strain = cfg.get_double("test.max_strain", l.max_strain, Range::positive());
+  l.record_every = cfg.get_int("test.record_every", l.record_every, {1.0, std::nullopt});
+  l.max_steps = cfg.get_int("test.max_steps", l.max_steps, {1.0, std::nullopt});
+  l.confine_tol = cfg.get_double("test.confine_tolerance", l.confine_tol, Range::positive());
+  l.confine_steps_max = cfg.get_int("test.confine_steps_max", l.confine_steps_max, Range::non_negative());
+  l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
+  l.servo_vmax = cfg.get_double("test.servo_vmax", l.servo_vmax, Range::positive());
+  l.ratio_warn = cfg.get_double("test.ratio_warn", l.ratio_warn, Range::positive());
+  l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
+  s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
+  s.relax_steps = cfg.get_int("test.relax_steps", s.relax_steps, Range::non_negative());
+  s.mass_scale = cfg.get_double("test.mass_scale", 1.0, {1.0, std::nullopt});
+  return s;
+}
+
+const LoadingResult* LabOutcome::ucs() const {
+  for (const auto& t : tests)
+    if (t.sigma3 == 0.0) return &t;
+  return nullptr;
+}
+
+Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
+  EngineSettings es = setup.engine;
+  es.contact.fric = setup.pack_fric;  // frictionless genesis
+  es.radius_hint = setup.spec.radius_max;
+  engine_ = std::make_unique<Engine>(ctx.comm, es);
+  Engine& e = *engine_;
+  box_ = std::make_unique<Container>(e, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
+  e.settings().domain = box_->bounding_box(2.0 * setup.spec.radius_max);
+  const double scale0 = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
+  e.initialize();
+  rec_ = std::make_unique<PackRecorder>(ctx, e, *box_);
+  snaps_ = std::make_unique<SnapshotSeries>((ctx.out / "snapshots").string(), "particles");
+  run_pack_stages(e, *box_, setup.spec, setup.pack, scale0, ctx.seed, *rec_, *snaps_);
+  if (setup.mass_scale > 1.0) {
+    // Quasi-static density scaling (physics.md §11.3): heavier inertia, larger stable dt.
+    auto& p = e.particles();
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      p.m[i] *= setup.mass_scale;
+      p.inertia[i] *= setup.mass_scale;
+    }
+  }
+  packed_ = SpecimenState::save(e);
+}
+
+LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test) {
+  Engine& e = *engine_;
+  LinearContactParams& law = e.settings().contact;
+  law.emod = m.emod;
+  law.kratio = m.kratio;
+  law.fric = m.fric;
+  e.settings().bond_law.mcf = m.bond.effective_mcf();
+  e.settings().bond_law.tan_phi = m.bond.tan_phi();
+  packed_.load(e);
+  e.step();  // rebuild: stiffnesses from the deformability method with the new moduli
+  LabOutcome out;
+  out.bonds = e.install_bonds(m.bond);
+  e.request_rebuild();
+  e.run(setup_.relax_steps);
+  const GlobalStats g = e.stats();
+  out.particles = g.particles;
+  out.porosity = box_->measure(e, g.ball_volume).porosity;
+  log::info("specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), dt {:.3e} s", out.particles,
+            out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles), e.dt());
+  const SpecimenState bonded = SpecimenState::save(e);
+  std::vector<double> s3, s1;
+  for (std::size_t t = 0; t < setup_.confinements.size(); ++t) {
+    if (t > 0) bonded.load(e);
+    const int idx = first_test + static_cast<int>(t);
+    LoadingResult r = run_loading_test(e, *box_, setup_.confinements[t], setup_.spec.radius_max, setup_.loading, idx,
+                                       curves, cracks);
+    log::info("test {}: sigma3 = {:.3g} MPa: peak {:.4g} MPa at strain {:.4g}, E_t50 {:.4g} GPa, E_s50 {:.4g} GPa, "
+              "nu {:.3f}, cracks {} tension + {} shear, {} steps",
+              idx, r.sigma3 / 1e6, r.elastic.peak / 1e6, r.elastic.peak_strain, r.elastic.e_tangent / 1e9,
+              r.elastic.e_secant / 1e9, r.elastic.poisson, r.cracks_tension, r.cracks_shear, r.steps);
+    s3.push_back(r.sigma3);
+    s1.push_back(r.elastic.peak);
+    out.tests.push_back(std::move(r));
+  }
+  out.mc = fit_mohr_coulomb(s3, s1);
+  return out;
+}
+
+namespace {
+// Table 1 of Pan et al. (2024): lab and the authors' PFC3D values at room temperature.
+constexpr double kLabE = 26.64e9, kLabUcs = 58.72e6, kLabPhi = 51.14;
+constexpr double kPaperE = 26.63e9, kPaperUcs = 59.69e6, kPaperPhi = 52.14;
+std::string pct(double sim, double ref) { return fmt::format("{:+.1f} %", 100.0 * (sim - ref) / ref); }
+}  // namespace
+
+std::string table1_markdown(const LabOutcome& o) {
+  std::string t1 = "| quantity | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab |\n|---|---|---|---|---|\n";
+  if (const LoadingResult* u = o.ucs()) {
+    t1 += fmt::format("| E (GPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", kLabE / 1e9, kPaperE / 1e9,
+                      u->elastic.e_tangent / 1e9, pct(u->elastic.e_tangent, kLabE));
+    t1 += fmt::format("| UCS (MPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", kLabUcs / 1e6, kPaperUcs / 1e6,
+                      u->elastic.peak / 1e6, pct(u->elastic.peak, kLabUcs));
+    t1 += fmt::format("| Poisson ratio | - | - | {:.3f} | - |\n", u->elastic.poisson);
+  }
+  if (o.mc.valid)
+    t1 += fmt::format("| friction angle (deg) | {:.2f} | {:.2f} | {:.2f} | {} |\n| cohesion (MPa) | - | - | {:.2f} | - |\n",
+                      kLabPhi, kPaperPhi, o.mc.friction_angle_deg, pct(o.mc.friction_angle_deg, kLabPhi),
+                      o.mc.cohesion / 1e6);
+  return t1;
+}
+
+}  // namespace rockdem

@@ -1,0 +1,73 @@
+#pragma once
+// The virtual rock lab shared by `compression` and `calibrate`: one packed specimen
+// (genesis once), then any number of "bond it with these micro-parameters and run the
+// UCS / triaxial tests" sessions, each starting from the same packing.
+#include <memory>
+#include <vector>
+
+#include "core/bond_params.hpp"
+#include "io/csv.hpp"
+#include "io/snapshot.hpp"
+#include "scenarios/compression_test.hpp"
+#include "scenarios/pack_stages.hpp"
+#include "scenarios/scenario.hpp"
+#include "scenarios/specimen_state.hpp"
+
+namespace rockdem {
+
+struct MicroParams {
+  double emod = 1.2e9;    // linear-part effective modulus E* [Pa]
+  double kratio = 1.0;    // linear-part kn/ks
+  double fric = 0.97;     // ball-ball friction of the bonded material
+  BondParams bond;        // parallel bonds (emod, kratio, strengths, friction angle, theta_b)
+};
+
+struct LabSetup {
+  ParticleSpec spec;
+  EngineSettings engine;
+  PackSettings pack;
+  MicroParams micro;
+  std::vector<double> confinements{0.0};
+  LoadingSettings loading;
+  double pack_fric = 0.0;
+  long relax_steps = 2000;
+  double mass_scale = 1.0;
+};
+
+LabSetup read_lab_setup(Config& cfg, std::uint64_t seed);
+
+struct LabOutcome {
+  long particles = 0, bonds = 0;
+  double porosity = 0;
+  std::vector<LoadingResult> tests;
+  MohrCoulombFit mc;
+  const LoadingResult* ucs() const;
+};
+
+class Lab {
+ public:
+  // Packs the specimen (genesis) and keeps the packed state.
+  Lab(RunContext& ctx, const LabSetup& setup);
+  // Bond the packing with `m` and run every confinement. Curve and crack rows are tagged
+  // with test numbers starting at `first_test`.
+  LabOutcome run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test = 0);
+  Engine& engine() { return *engine_; }
+  double elapsed() const { return rec_->elapsed(); }
+
+ private:
+  RunContext& ctx_;
+  LabSetup setup_;
+  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<Container> box_;
+  std::unique_ptr<PackRecorder> rec_;
+  std::unique_ptr<SnapshotSeries> snaps_;
+  SpecimenState packed_;
+};
+
+// The study's Table 1 layout (markdown): quantity | lab | Pan et al. | rockdem | error.
+std::string table1_markdown(const LabOutcome& o);
+// summary.json of a lab session, and the stress-strain plot (tools/plot_compression.py).
+std::string lab_summary_json(const LabOutcome& o, double seconds, int ranks);
+void plot_compression(const std::filesystem::path& out);
+
+}  // namespace rockdem
