@@ -573,6 +573,9 @@ void write_file(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, cons
     w.scalar("/engine/seed", static_cast<std::uint64_t>(meta.seed));
     w.small("/engine/counters", 1, 4, counters);
     w.small("/engine/domain", 3, 2, domain);
+    const auto [bt, bs] = e.broken_bonds();
+    const std::int64_t broken[2] = {c.sum(bt), c.sum(bs)};
+    w.small("/engine/broken_bonds", 1, 2, broken);
     const Decomposition& d = e.decomposition();
     std::vector<std::int32_t> owners(d.owner_map().begin(), d.owner_map().end());
     const auto dims = d.dims();
@@ -1003,16 +1006,29 @@ const char* kGroups[] = {"/particles", "/contacts", "/bonds", "/walls", "/engine
 // ---------------------------------------------------------------------------------------
 // Configuration comparison.
 
+// A value as text: numbers in their shortest exact form (so equal text = equal value).
+std::string value_text(const toml::node& n) {
+  if (const auto d = n.value_exact<double>()) return fmt::format("{}", *d);
+  if (const auto i = n.value_exact<std::int64_t>()) return fmt::format("{}", *i);
+  if (const auto b = n.value_exact<bool>()) return *b ? "true" : "false";
+  if (const auto s = n.value_exact<std::string>()) return fmt::format("\"{}\"", *s);
+  if (const auto* a = n.as_array()) {
+    std::vector<std::string> parts;
+    for (const auto& x : *a) parts.push_back(value_text(x));
+    return fmt::format("[{}]", fmt::join(parts, ", "));
+  }
+  std::ostringstream ss;
+  n.visit([&](const auto& x) { ss << x; });
+  return ss.str();
+}
+
 void flatten(const toml::table& t, const std::string& prefix, std::map<std::string, std::string>& out) {
   for (const auto& [k, v] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = v.as_table()) {
+    if (const auto* sub = v.as_table())
       flatten(*sub, key, out);
-    } else {
-      std::ostringstream ss;
-      v.visit([&](const auto& x) { ss << x; });
-      out[key] = ss.str();
-    }
+    else
+      out[key] = value_text(v);
   }
 }
 
@@ -1176,6 +1192,7 @@ RestoreReport restore_checkpoint(Engine& e, const std::string& path) {
   const long step = static_cast<long>(r.scalar<std::int64_t>("/engine/step"));
   const auto counters = r.all<std::int64_t>("/engine/counters", 1, 4);
   const auto domain = r.all<double>("/engine/domain", 3, 2);
+  const auto broken = r.all<std::int64_t>("/engine/broken_bonds", 1, 2);
   const auto owners32 = r.all<std::int32_t>("/decomposition/owner_map", 1);
   const int ranks = r.scalar<std::int32_t>("/decomposition/ranks");
   const Walls w = read_walls(r);
@@ -1300,6 +1317,7 @@ RestoreReport restore_checkpoint(Engine& e, const std::string& path) {
   const std::vector<int> owners(owners32.begin(), owners32.end());
   const bool same_ranks = ranks == c.size;
   e.restore(std::move(h), time, step, dt, cnt, same_ranks ? &owners : nullptr);
+  e.set_broken_bonds(c.root() ? broken[0] : 0, c.root() ? broken[1] : 0);  // totals, as sums over ranks
 
   rep.step = step;
   rep.time = time;

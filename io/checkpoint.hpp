@@ -25,7 +25,8 @@
 //          radial_velocity, fric, force, normal_force, contacts, stiffness_sum,
 //          temperature (NaN = none), moved_since_build       one row per wall, in order
 //   /engine/time, dt, step, seed (the counter-based RNG's whole state), counters
-//          (rebuilds, dangerous, repartitions, migrated), domain (2 x 3: lo, hi)
+//          (rebuilds, dangerous, repartitions, migrated), domain (2 x 3: lo, hi),
+//          broken_bonds (tension, shear: totals since the start)
 //   /decomposition/owner_map (cell -> rank), dims (3), ranks (1)
 //   /scenario/name, value  the scenario's named values (stage, steps done in it, ...)
 //   /config/resolved       the resolved configuration (TOML text)

@@ -110,6 +110,9 @@ class Engine {
   void restore(ContactHistory history, double time, long step, double dt, const EngineCounters& counters,
                const std::vector<int>* owner_map);
   EngineCounters& counters_mut() { return counters_; }
+  // Bonds broken so far on this rank (tension, shear); checkpoints save the sums over ranks.
+  std::pair<long, long> broken_bonds() const { return {broken_tension_, broken_shear_}; }
+  void set_broken_bonds(long tension, long shear) { broken_tension_ = tension, broken_shear_ = shear; }
   double time() const { return time_; }
   long step_index() const { return step_; }
   double dt() const { return dt_; }
