@@ -42,7 +42,14 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       }
       if (bi >= 0) {
         BondState& b = pl.bonds[bi];
-        const BondStatus st = update_bond(b, n, vrel * dt, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi);
+        // Normal increment = the exact change of the centre distance over the step (positions
+        // a step ago are x - v dt in the leapfrog scheme). Projecting v_rel dt on the new
+        // normal instead would add |dx_t|^2 / (2d) of spurious stretch per step whenever the
+        // pair moves sideways or rotates rigidly.
+        const double dist_prev = (d - (p.v[j] - p.v[i]) * dt).norm();
+        Vec3 dd = vrel * dt;
+        dd += ((dist - dist_prev) - dd.dot(n)) * n;
+        const BondStatus st = update_bond(b, n, dd, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi);
         if (st == BondStatus::kIntact) {
           fc += b.fn * n + b.fs;
           const Vec3 m = b.mt + b.mb;

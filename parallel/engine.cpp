@@ -34,6 +34,11 @@ void Engine::initialize() {
 }
 
 void Engine::repartition() {
+  // The live lists index the arrays about to be reshuffled: take their history first.
+  if (lists_valid_) {
+    extract_history(p_, pairs_, wpairs_, hist_);
+    lists_valid_ = false;
+  }
   p_.clear_ghosts();
   const auto w = decomp_.count_weights(p_.x, p_.n_owned, comm_);
   const long before = comm_.sum(static_cast<long>(p_.n_owned));
@@ -60,6 +65,7 @@ void Engine::rebuild() {
   // Lists built on the current particle arrays hold the newest history; otherwise (first
   // build, restart) hist_ already holds it.
   if (lists_valid_) extract_history(p_, pairs_, wpairs_, hist_);
+  lists_valid_ = false;
   p_.clear_ghosts();
   double rmax = 0.0;
   for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
@@ -84,15 +90,7 @@ void Engine::rebuild() {
   build_pair_list(p_, s_.skin, s_.contact, hist_, pairs_);
   build_wall_list(p_, s_.skin, walls_, s_.contact, hist_, wpairs_);
   for (Wall& w : walls_) w.moved_since_build = 0.0;
-  if (s_.dt > 0.0) {
-    dt_ = s_.dt;
-  } else {
-    // Dashpots lower the stability limit by sqrt(1 + beta^2) - beta (physics.md §4.4).
-    const auto f = [](double b) { return std::sqrt(1.0 + b * b) - b; };
-    const double dashpot = std::min(f(s_.contact.beta_n), f(s_.contact.beta_s));
-    const double crit = dashpot * comm_.min(critical_timestep(p_, pairs_, wpairs_));
-    dt_ = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
-  }
+  update_timestep();
   ++counters_.rebuilds;
   lists_valid_ = true;
   rebuild_requested_ = false;
@@ -176,8 +174,24 @@ long Engine::intact_bonds() const {
   return n;
 }
 
+void Engine::update_timestep() {
+  if (s_.dt > 0.0) {
+    dt_ = s_.dt;
+    return;
+  }
+  // Dashpots lower the stability limit by sqrt(1 + beta^2) - beta (physics.md §4.4).
+  const auto f = [](double b) { return std::sqrt(1.0 + b * b) - b; };
+  const double dashpot = std::min(f(s_.contact.beta_n), f(s_.contact.beta_s));
+  const double crit = dashpot * comm_.min(critical_timestep(p_, pairs_, wpairs_));
+  dt_ = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
+}
+
 long Engine::install_bonds(const BondParams& params) {
+  // The material-wide part of the bond law comes with the bonds it governs.
+  s_.bond_law.mcf = params.effective_mcf();
+  s_.bond_law.tan_phi = params.tan_phi();
   const long added = rockdem::install_bonds(p_, pairs_, params);
+  update_timestep();  // bonds stiffen the contacts: the stable step shrinks at once
   return comm_.sum(added);
 }
 

@@ -93,6 +93,7 @@ class Engine {
   // Repartition with METIS now (collective), regardless of the imbalance.
   void repartition();
   // Bond the current contacts (collective); returns the number of bonds added globally.
+  // Sets the bond law (beta, tan phi_b) from `params` and recomputes the timestep.
   long install_bonds(const BondParams& params);
   // Bonds broken since the last call on this rank (time-stamped); the caller logs them.
   std::vector<BondBreak> take_breaks() { return std::exchange(breaks_, {}); }
@@ -123,6 +124,7 @@ class Engine {
   void rebuild();
   void reduce_wall_loads();
   long intact_bonds() const;
+  void update_timestep();  // collective
   void maybe_rebalance();
 
   Comm comm_;

@@ -230,8 +230,8 @@ TEST_CASE("bonds and their strengths are identical on 1 rank and on all ranks, a
   }
 }
 
-TEST_CASE("bonds survive an explicit Engine::repartition() between steps", "[mpi][bond][!mayfail]") {
-  // KNOWN BUG (parallel/engine.cpp, Engine::repartition): called between steps (public API),
+TEST_CASE("bonds survive an explicit Engine::repartition() between steps", "[mpi][bond]") {
+  // Regression for a fixed bug (Engine::repartition now extracts the live history first); before: called between steps (public API),
   // it migrates particles with the stale hist_ (extracted at the previous rebuild, before
   // install_bonds, so without bonds) and leaves lists_valid_ = true; the next rebuild then
   // extracts history from pair lists that index the pre-migration particle arrays. When the

@@ -9,7 +9,7 @@
 //  * Main test: six rigid walls hold the block in exact static equilibrium (linear springs
 //    compressed, bonds unstressed); random translational and angular velocities start a
 //    free vibration.
-//  * [!mayfail] test: the free block, relaxed (damped) to its self-equilibrated state in
+//  *  test: the free block, relaxed (damped) to its self-equilibrated state in
 //    which the bonds carry the locked-in linear forces in tension, then the same vibration.
 //
 // Energy: E = kinetic + bond strain + linear strain (ball-ball and ball-wall), with (§4.5)
@@ -20,7 +20,7 @@
 //      Q_n = sum 1/2 m v_{n+1/2}^2 - (dt/2) v_{n+1/2} . F_n + U(x_n)
 //    (= 1/2 m v_{n+1/2}^2 + 1/2 k x_n x_{n+1} for one spring; likewise with I, w and the
 //    torque for rotations). Q can change only through the nonlinearity, of relative size
-//    ~u/d = 2.5e-5 (observed 4e-5, most of it the bond-normal ratchet of the [!mayfail] test,
+//    ~u/d = 2.5e-5 (observed 4e-5, most of it the bond-normal ratchet of the  test,
 //    here acting on vibration-level bond forces); bound used: 2e-4 of the vibration energy.
 //  * The energy at synchronised velocities v_n = v_{n+1/2} - F_n dt/(2m) exceeds Q_n by
 //    dt^2/8 sum (|F|^2/m + |T|^2/I) >= 0, i.e. by up to (w dt)^2/4 of a mode's energy: a
@@ -243,8 +243,9 @@ TEST_CASE("undamped bonded lattice between rigid walls conserves kinetic + bond 
   CHECK(o.max_excess > 1e-3 * o.e_vib);
 }
 
-TEST_CASE("undamped self-stressed bonded lattice conserves energy", "[bond][energy][!mayfail]") {
-  // KNOWN BUG (core/parallel_bond.hpp, update_bond: `b.fn -= b.kn * A * ddn` with
+TEST_CASE("undamped self-stressed bonded lattice conserves energy", "[bond][energy]") {
+  // Regression for a fixed bug (core/contact_forces.cpp now feeds the exact centre-distance
+  // change as the normal increment; before: update_bond `b.fn -= b.kn * A * ddn` with
   // ddn = dd . n, n the end-of-step normal): the normal increment registered by the bond,
   // dx . n_new, exceeds the true change of the centre distance by |dx_t|^2 / (2 d) at every
   // step with a tangential relative motion dx_t (a rigid rotation by alpha registers an

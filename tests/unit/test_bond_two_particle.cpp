@@ -96,7 +96,15 @@ Rig make_rig(const EngineSettings& s, const BondParams& bp, double r1, double r2
   p.flags[p.add_owned(1, Vec3(r2 - overlap0, 0, 0), r2, kRho)] = kFixedVelocity;
   rig.e->initialize();  // builds the pair list: bonds can be installed right away
   REQUIRE(rig.e->pairs().size() == 1);
-  REQUIRE(rig.e->install_bonds(bp) == 1);
+  // The bond law (beta, phi_b) travels with the bond parameters (install_bonds sets it).
+  // Most tests here choose it in the engine settings (rig_settings), so copy it over; a
+  // test that leaves the settings at the engine defaults (tan phi = 0) uses bp's own.
+  BondParams with_law = bp;
+  if (s.bond_law.tan_phi > 0.0) {
+    with_law.mcf = s.bond_law.mcf;
+    with_law.fa_deg = std::atan(s.bond_law.tan_phi) * 180.0 / kPi;
+  }
+  REQUIRE(rig.e->install_bonds(with_law) == 1);
   return rig;
 }
 
@@ -473,8 +481,8 @@ TEST_CASE("the linear contact acts in parallel with the bond; bond forces start 
   }
 }
 
-TEST_CASE("the automatic timestep accounts for bonds installed after initialize", "[bond][timestep][!mayfail]") {
-  // KNOWN BUG (parallel/engine.cpp, Engine::install_bonds): dt_ is only recomputed in
+TEST_CASE("the automatic timestep accounts for bonds installed after initialize", "[bond][timestep]") {
+  // Regression for a fixed bug (Engine::install_bonds now recomputes dt; before, dt_ was only recomputed in
   // rebuild(), so after install_bonds() the engine keeps stepping with the timestep of the
   // unbonded contacts until the next neighbour rebuild (possibly never, for a bonded solid
   // at rest). Here the bond doubles the translational and multiplies the rotational
@@ -494,13 +502,9 @@ TEST_CASE("the automatic timestep accounts for bonds installed after initialize"
   CHECK(e->dt() <= s.dt_safety * crit * (1 + 1e-12));
 }
 
-TEST_CASE("BondParams moment factor and friction angle reach the bond law", "[bond][pbond][!mayfail]") {
-  // KNOWN BUG (parallel/engine.cpp Engine::install_bonds / core/bond_params.hpp): the force
-  // law reads beta and tan(phi_b) from EngineSettings::bond_law (defaults 1 and 0), never from
-  // the BondParams passed to install_bonds, so ThetaMode::kMomentFactor (beta = theta_b) and
-  // BondParams::fa_deg (default 75 deg) have no effect. Fix: store beta and tan(phi) per bond
-  // (PFC keeps pb_mcf and pb_fa per contact) from params.effective_mcf() / params.tan_phi()
-  // in make_bond, or at least set s_.bond_law from params in Engine::install_bonds.
+TEST_CASE("BondParams moment factor and friction angle reach the bond law", "[bond][pbond]") {
+  // Regression: Engine::install_bonds sets the bond law (beta, tan phi_b) from the BondParams,
+  // so ThetaMode::kMomentFactor (beta = theta_b) and BondParams::fa_deg take effect.
   const double r = 1.0e-3, Eb = 1.0e9, dt = 1e-7, ten = 1.0e6, coh = 1.0e7, w = 5.13;
   const double knb = Eb / (2 * r);
   EngineSettings s = rig_settings(dt);
@@ -520,9 +524,9 @@ TEST_CASE("BondParams moment factor and friction angle reach the bond law", "[bo
   CHECK(rig.e->settings().bond_law.mcf == Approx(0.5).epsilon(1e-12));
 }
 
-TEST_CASE("a rigidly rotating bonded pair carries no bond force", "[bond][pbond][!mayfail]") {
-  // KNOWN BUG (core/parallel_bond.hpp, update_bond: `b.fn -= b.kn * A * ddn`, ddn = dd . n with
-  // n the end-of-step normal). The pair is turned rigidly about z by alpha = W dt per step
+TEST_CASE("a rigidly rotating bonded pair carries no bond force", "[bond][pbond]") {
+  // Regression (fixed in core/contact_forces.cpp: the normal increment is now the exact change
+  // of the centre distance; before, ddn = dd . n with n the end-of-step normal). The pair is turned rigidly about z by alpha = W dt per step
   // (prescribed centre steps are exact chords of the rotation, both balls spin at W), so the
   // centre distance stays 2R to round-off and nothing deforms. The relative displacement of
   // a step, the chord d [(1 - cos alpha) n_new + sin alpha t], is projected on n_new and
