@@ -36,6 +36,9 @@
 // existing checkpoint. Reading refuses (CheckpointError -> exit code 2) a file that is
 // missing, truncated, corrupt (HDF5 metadata checksums, then ours), of another layout
 // version, or inconsistent, with a message naming the file and the problem.
+//
+// Test hook: with ROCKDEM_TEST_KILL_DURING_CHECKPOINT=K in the environment, every rank raises
+// SIGKILL halfway through this process's K-th write (after /particles), leaving a partial .tmp.
 #include <cstdint>
 #include <map>
 #include <string>

@@ -563,3 +563,50 @@ TEST_CASE("checkpoints are written by steps and by simulated time", "[mpi][check
   REQUIRE(steps.size() == 4);
   for (int k = 0; k < 4; ++k) CHECK(std::abs(steps[k] - 25 * (k + 1)) <= 1);
 }
+
+TEST_CASE("the wall-time budget stops the run with a checkpoint; wall-clock checkpoints are agreed on",
+          "[mpi][checkpoint]") {
+  const Comm w = Comm::world();
+  TempDir dir("ckpt_wall");
+  std::unique_ptr<Container> box;
+  auto e = make_engine(w, box, false);
+  e->initialize();
+  log::set_quiet(true);
+  {
+    // A budget that is spent at once: the first poll (step 5) stops the run.
+    CheckpointSettings s;
+    s.dir = dir.file("budget");
+    s.poll_every = 5;
+    s.walltime_minutes = 1e-9;
+    Checkpointer ck(w, s, meta_of());
+    ck.start(*e);
+    long stopped_at = -1;
+    for (int k = 0; k < 50 && stopped_at < 0; ++k) {
+      e->step();
+      if (ck.maybe_write(*e, [] { return ScenarioState{}; })) stopped_at = e->step_index();
+    }
+    CHECK(stopped_at == 5);
+    CHECK(ck.stop() == Checkpointer::Stop::kWalltime);
+    CHECK(list_checkpoints(s.dir).size() == 1);
+  }
+  {
+    // Every (tiny) wall-clock interval: a checkpoint at every poll, at the same steps on all ranks.
+    CheckpointSettings s;
+    s.dir = dir.file("clock");
+    s.poll_every = 4;
+    s.every_minutes = 1e-9;
+    s.keep = 100;
+    Checkpointer ck(w, s, meta_of());
+    ck.start(*e);
+    const long k0 = e->step_index();
+    for (int k = 0; k < 12; ++k) {
+      e->step();
+      CHECK_FALSE(ck.maybe_write(*e, [] { return ScenarioState{}; }));
+    }
+    std::vector<long> steps;
+    for (const auto& f : list_checkpoints(s.dir)) steps.push_back(f.first);
+    CHECK(steps == std::vector<long>{8, 12, 16});
+    (void)k0;
+  }
+  log::set_quiet(false);
+}
