@@ -7,7 +7,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# -fno-math-errno lets sqrt compile to one instruction; it changes no result.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 
 option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ROCKDEM_NATIVE "Tune for the build machine (-march=native)" OFF)

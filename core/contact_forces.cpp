@@ -24,13 +24,12 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
         continue;
       }
       const double dist = std::sqrt(dist2);
-      const Vec3 n = d / dist;
+      const Vec3 n = d * (1.0 / dist);
       const double overlap = rsum - dist;  // negative: a bonded pair with a gap
-      // Contact point in the middle of the overlap (or gap) region.
-      const Vec3 xc = xi + (ri - 0.5 * overlap) * n;
-      const Vec3 arm_i = xc - xi;
-      const Vec3 arm_j = xc - p.x[j];
-      const Vec3 vrel = (p.v[j] + p.w[j].cross(arm_j)) - (p.v[i] + p.w[i].cross(arm_i));
+      // Contact point in the middle of the overlap (or gap) region: the arms from the two
+      // centres are a_i n and -a_j n, so each cross product with an arm is one with n.
+      const double a_i = ri - 0.5 * overlap, a_j = p.r[j] - 0.5 * overlap;
+      const Vec3 vrel = (p.v[j] - p.v[i]) - (a_j * p.w[j] + a_i * p.w[i]).cross(n);
       const double twist = 0.5 * (p.w[i] + p.w[j]).dot(n) * dt;
       Vec3 fc = Vec3::Zero();
       if (overlap > 0.0) {
@@ -57,14 +56,15 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
           p.t[i] -= m;
           ++tally.bonds;
         } else {
-          breaks.push_back({p.gid[i], p.gid[j], 0.0, xc, n, st, b.fn, b.fs.norm(), b.radius});
+          breaks.push_back({p.gid[i], p.gid[j], 0.0, xi + a_i * n, n, st, b.fn, b.fs.norm(), b.radius});
           pl.bond[k] = -1;  // from now on a plain linear contact
         }
       }
       p.f[j] += fc;
       p.f[i] -= fc;
-      p.t[j] += arm_j.cross(fc);
-      p.t[i] -= arm_i.cross(fc);
+      const Vec3 nxf = n.cross(fc);  // arm x F for both ends, up to the arm lengths
+      p.t[j] -= a_j * nxf;
+      p.t[i] -= a_i * nxf;
     }
   }
   return tally;

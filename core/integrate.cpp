@@ -12,13 +12,20 @@ inline double damped(double force, double vel, double alpha) {
 }
 }  // namespace
 
-double update_velocities(ParticleStore& p, const MotionParams& mp, double dt) {
-  double unbalanced = 0.0;
+void update_velocities(ParticleStore& p, const MotionParams& mp, double dt) {
   const double a = mp.local_damping;
-  for (std::size_t i = 0; i < p.n_owned; ++i) {
+  const std::size_t n = p.n_owned;
+  if (a == 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.flags[i] & kFixedVelocity) continue;
+      p.v[i] += (p.f[i] + p.m[i] * mp.gravity) * (dt / p.m[i]);
+      p.w[i] += p.t[i] * (dt / p.inertia[i]);
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
     if (p.flags[i] & kFixedVelocity) continue;
     const Vec3 F = p.f[i] + p.m[i] * mp.gravity;
-    unbalanced += F.norm();
     const double inv_m = dt / p.m[i];
     const double inv_i = dt / p.inertia[i];
     for (int d = 0; d < 3; ++d) {
@@ -26,7 +33,13 @@ double update_velocities(ParticleStore& p, const MotionParams& mp, double dt) {
       p.w[i][d] += damped(p.t[i][d], p.w[i][d], a) * inv_i;
     }
   }
-  return unbalanced;
+}
+
+double unbalanced_force_sum(const ParticleStore& p, const Vec3& gravity) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    if (!(p.flags[i] & kFixedVelocity)) sum += (p.f[i] + p.m[i] * gravity).norm();
+  return sum;
 }
 
 double update_positions(ParticleStore& p, double dt) {

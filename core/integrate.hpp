@@ -12,9 +12,12 @@ struct MotionParams {
 };
 
 // v(t+dt/2) = v(t-dt/2) + (F + m g + F_d)/m dt ; likewise for omega with the torque.
-// Owned particles only. Returns the sum over owned particles of |F + m g| (for the
-// unbalanced-force ratio).
-double update_velocities(ParticleStore& p, const MotionParams& mp, double dt);
+// Owned particles only.
+void update_velocities(ParticleStore& p, const MotionParams& mp, double dt);
+
+// Sum over owned, free particles of |F + m g| with the forces of the last step (for the
+// unbalanced-force ratio; computed on demand, not every step).
+double unbalanced_force_sum(const ParticleStore& p, const Vec3& gravity);
 
 // x(t+dt) = x(t) + v(t+dt/2) dt for owned particles. Returns the largest squared
 // displacement since the last neighbour build.

@@ -40,7 +40,8 @@ struct LinearContactParams {
 };
 
 // Rotate a stored tangential vector into the plane normal to n, keeping its length
-// (LAMMPS/LIGGGHTS-style frame update; physics.md §3.5, the effect is minor).
+// (LAMMPS/LIGGGHTS-style frame update; physics.md §3.5, the effect is minor). Used for the
+// bond vectors, whose magnitudes set the break.
 inline void project_to_plane(Vec3& v, const Vec3& n) {
   const double len2 = v.squaredNorm();
   if (len2 == 0.0) return;
@@ -48,6 +49,12 @@ inline void project_to_plane(Vec3& v, const Vec3& n) {
   const double new2 = v.squaredNorm();
   if (new2 > 0.0) v *= std::sqrt(len2 / new2);
 }
+
+// The same without restoring the length, for the frictional shear force: the normal turns
+// by ~1e-6 rad per step, so the projection shortens the force by ~1e-12 per step, far below
+// the Coulomb and stiffness uncertainties, and saves a division and a square root per
+// contact per step (the hottest loop).
+inline void project_to_plane_fast(Vec3& v, const Vec3& n) { v -= v.dot(n) * n; }
 
 // Turn a tangential vector about n by `angle` (the pair's mean spin about the normal times
 // dt), so the stored force is carried round when both bodies spin together (§3.5 step 2).
@@ -59,13 +66,14 @@ inline void rotate_about_normal(Vec3& v, const Vec3& n, double angle) {
 }
 
 // `twist` = 0.5 (w1 + w2) . n dt, the frame rotation about the normal over the step.
-inline Vec3 linear_contact_force(const LinearContactParams& p, double kn, double ks,
+// Always inlined: it is the body of the hottest loop (GCC otherwise emits a call per contact).
+[[gnu::always_inline]] inline Vec3 linear_contact_force(const LinearContactParams& p, double kn, double ks,
                                  double overlap, const Vec3& n, const Vec3& vrel, double dt,
                                  double m_eff, double twist, ContactState& s) {
   const double fn = kn * overlap;  // absolute mode, overlap > 0 here
   const double vn = vrel.dot(n);
   const Vec3 vt = vrel - vn * n;
-  project_to_plane(s.fs, n);
+  project_to_plane_fast(s.fs, n);
   rotate_about_normal(s.fs, n, twist);
   s.fs -= ks * dt * vt;
   const double fs_max = p.fric * fn;

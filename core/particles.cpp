@@ -8,7 +8,7 @@ namespace rockdem {
 std::span<const FieldInfo> field_table() {
   using P = ParticleStore;
   // name, member, ghost sync, reduced back, persistent
-  static const std::array<FieldInfo, 12> table{{
+  static const std::array<FieldInfo, 14> table{{
       {"gid", &P::gid, Sync::kOnCreate, false, true},
       {"position", &P::x, Sync::kEveryStep, false, true},
       {"velocity", &P::v, Sync::kEveryStep, false, true},
@@ -17,10 +17,12 @@ std::span<const FieldInfo> field_table() {
       {"mass", &P::m, Sync::kOnCreate, false, true},
       {"inertia", &P::inertia, Sync::kOnCreate, false, true},
       {"temperature", &P::temp, Sync::kEveryStep, false, true},
+      {"temperature_ref", &P::temp_ref, Sync::kOnCreate, false, true},
       {"flags", &P::flags, Sync::kOnCreate, false, true},
       {"x_build", &P::x_build, Sync::kNever, false, false},
       {"force", &P::f, Sync::kNever, true, false},
       {"torque", &P::t, Sync::kNever, true, false},
+      {"heat", &P::heat, Sync::kNever, true, false},
   }};
   return table;
 }

@@ -57,11 +57,14 @@ struct ParticleStore {
   std::vector<double> m;    // mass [kg]
   std::vector<double> inertia;  // moment of inertia [kg m^2]
   std::vector<double> temp;     // temperature [K]
+  std::vector<double> temp_ref; // temperature the radius and bond forces correspond to [K]
+                                // (thermal strains apply T - temp_ref; core/thermal.hpp)
   std::vector<std::uint32_t> flags;
   std::vector<Vec3> x_build;    // position at last neighbour build (skin check)
   // --- per-step accumulators (reduced from ghosts) ---
   std::vector<Vec3> f;      // force [N]
   std::vector<Vec3> t;      // torque [N m]
+  std::vector<double> heat; // heat flowing in [W] (thermal steps; scratch otherwise)
 
   std::size_t n_owned = 0;
 

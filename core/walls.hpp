@@ -51,7 +51,9 @@ struct Wall {
   double normal_force = 0.0;  // sum of contact normal forces pressing on the wall [N]
   long contacts = 0;          // ball-wall contacts with overlap > 0, summed over ranks
   double stiffness_sum = 0.0; // sum of kn over those contacts (servo gain)
-  std::optional<double> temperature;  // fixed wall temperature (heat source), if any
+  std::optional<double> temperature;  // fixed wall temperature (heat source) [K], if any
+  double heat_flow = 0.0;             // power from the wall into the particles [W], summed
+                                      // over ranks at the last conduction pass
   double moved_since_build = 0.0;     // surface travel since the last neighbour build [m]
 
   void move(double dt);

@@ -155,7 +155,7 @@ void Engine::step() {
   halo_plan_.reverse(p_, comm_);
   reduce_wall_loads();
   timers_.next(Phase::kIntegrate);
-  unbalanced_local_ = update_velocities(p_, s_.motion, dt_);
+  update_velocities(p_, s_.motion, dt_);
   time_ += dt_;
   ++step_;
   timers_.next(Phase::kOther);
@@ -246,7 +246,7 @@ GlobalStats Engine::stats() const {
                              static_cast<double>(tally_.touching),
                              static_cast<double>(wall_contacts),
                              cf.sum,
-                             unbalanced_local_,
+                             unbalanced_force_sum(p_, s_.motion.gravity),
                              ke,
                              vol,
                              static_cast<double>(p_.n_ghost()),

@@ -142,7 +142,6 @@ class Engine {
   PhaseTimers timers_;
   EngineCounters counters_;
   ContactTally tally_;
-  double unbalanced_local_ = 0.0;
   double time_ = 0.0;
   double dt_ = 0.0;
   double halo_ = 0.0;

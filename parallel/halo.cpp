@@ -106,27 +106,31 @@ void HaloPlan::exchange(const Comm& c, int tag, bool to_ghosts) {
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
 }
 
-void HaloPlan::forward(ParticleStore& p, const Comm& c) {
-  const std::size_t width = packed_size(step_field);
+void HaloPlan::forward(ParticleStore& p, const Comm& c) { forward_if(p, c, step_field); }
+
+void HaloPlan::reverse(ParticleStore& p, const Comm& c) { reverse_if(p, c, reduce_field); }
+
+void HaloPlan::forward_if(ParticleStore& p, const Comm& c, FieldPred pred) {
+  const std::size_t width = packed_size(pred);
   const std::size_t nn = ranks_.size();
   for (std::size_t k = 0; k < nn; ++k) {
     sbuf_[k].clear();
-    for (std::uint32_t i : send_[k]) pack_particle(p, i, step_field, sbuf_[k]);
+    for (std::uint32_t i : send_[k]) pack_particle(p, i, pred, sbuf_[k]);
     rbuf_[k].resize(recv_count_[k] * width);
   }
   exchange(c, 102, true);
   for (std::size_t k = 0; k < nn; ++k)
     for (std::size_t g = 0; g < recv_count_[k]; ++g)
-      unpack_particle(p, recv_start_[k] + g, step_field, rbuf_[k].data() + g * width);
+      unpack_particle(p, recv_start_[k] + g, pred, rbuf_[k].data() + g * width);
 }
 
-void HaloPlan::reverse(ParticleStore& p, const Comm& c) {
-  const std::size_t width = packed_size(reduce_field);
+void HaloPlan::reverse_if(ParticleStore& p, const Comm& c, FieldPred pred) {
+  const std::size_t width = packed_size(pred);
   const std::size_t nn = ranks_.size();
   for (std::size_t k = 0; k < nn; ++k) {
     rbuf_[k].clear();
     for (std::size_t g = 0; g < recv_count_[k]; ++g)
-      pack_particle(p, recv_start_[k] + g, reduce_field, rbuf_[k]);
+      pack_particle(p, recv_start_[k] + g, pred, rbuf_[k]);
     sbuf_[k].resize(send_[k].size() * width);
   }
   exchange(c, 103, false);
@@ -137,7 +141,7 @@ void HaloPlan::reverse(ParticleStore& p, const Comm& c) {
       const std::uint32_t i = send_[k][s];
       std::size_t off = 0;
       for (const FieldInfo& fi : field_table()) {
-        if (!fi.reduce) continue;
+        if (!pred(fi)) continue;
         std::visit(
             [&](auto mem) {
               auto& arr = p.*mem;

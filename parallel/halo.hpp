@@ -25,8 +25,13 @@ class HaloPlan {
   void build(ParticleStore& p, const Decomposition& d, double halo, const Comm& c);
   // Copy the per-step fields of owned particles into the neighbours' ghosts.
   void forward(ParticleStore& p, const Comm& c);
-  // Add ghost force/torque (reduce fields) back into the owners, then zero them.
+  // Add ghost force/torque (reduce fields) back into the owners.
   void reverse(ParticleStore& p, const Comm& c);
+  // The same for a chosen subset of fields (e.g. only the temperatures forward and only the
+  // heat back, for a thermal step that must not touch the mechanical fields).
+  using FieldPred = bool (*)(const FieldInfo&);
+  void forward_if(ParticleStore& p, const Comm& c, FieldPred pred);
+  void reverse_if(ParticleStore& p, const Comm& c, FieldPred pred);
   HaloStats stats() const;
   const std::vector<int>& ranks() const { return ranks_; }
 
