@@ -137,16 +137,17 @@ void sort_owned_by_cell(ParticleStore& p, ContactHistory& hist, const Decomposit
   std::sort(order.begin(), order.end(), [&](auto a, auto b) {
     return key[a] != key[b] ? key[a] < key[b] : p.gid[a] < p.gid[b];
   });
-  ParticleStore sorted;
-  sorted.resize(n);
-  sorted.n_owned = n;
+  // One field at a time through a scratch array: the extra memory is one field, not a
+  // second copy of the whole store (this sets the peak memory of a run).
   for (const FieldInfo& fi : field_table())
     std::visit(
         [&](auto mem) {
-          for (std::size_t k = 0; k < n; ++k) (sorted.*mem)[k] = (p.*mem)[order[k]];
+          auto& arr = p.*mem;
+          std::remove_reference_t<decltype(arr)> tmp(n);
+          for (std::size_t k = 0; k < n; ++k) tmp[k] = arr[order[k]];
+          std::copy(tmp.begin(), tmp.end(), arr.begin());
         },
         fi.member);
-  p = std::move(sorted);
   if (hist.offset.size() == n + 1) {
     HistoryBuilder hb;
     hb.begin();
