@@ -98,38 +98,36 @@ struct GidBlock {
   std::size_t n() const { return order.size(); }
 };
 
-bool persist_field(const FieldInfo& f) { return f.persist; }
-
 std::pair<std::uint32_t, std::uint32_t> bond_range(const ContactHistory& h, std::size_t i) {
   if (h.bond_offset.size() != h.offset.size()) return {0, 0};
   return {h.bond_offset[i], h.bond_offset[i + 1]};
 }
 
-// Bond state as the 16 doubles of a migration-style buffer: fs, mt, mb, fn, radius, kn,
-// ks, ten, coh, status.
-constexpr std::size_t kBondDoubles = 16;
-void pack_bond(const BondState& b, std::vector<double>& out) {
-  for (const Vec3* v : {&b.fs, &b.mt, &b.mb}) out.insert(out.end(), {v->x(), v->y(), v->z()});
-  out.insert(out.end(), {b.fn, b.radius, b.kn, b.ks, b.ten, b.coh, static_cast<double>(b.status)});
-}
-BondState unpack_bond(const double* in) {
-  BondState b;
-  b.fs = Vec3(in[0], in[1], in[2]);
-  b.mt = Vec3(in[3], in[4], in[5]);
-  b.mb = Vec3(in[6], in[7], in[8]);
-  b.fn = in[9];
-  b.radius = in[10];
-  b.kn = in[11];
-  b.ks = in[12];
-  b.ten = in[13];
-  b.coh = in[14];
-  b.status = static_cast<BondStatus>(static_cast<int>(in[15]));
-  return b;
+// Typed MPI_Alltoallv of plain-data elements (doubles, ids, Vec3 and the history structs
+// built of them; Eigen's fixed-size vectors are arrays of doubles, copyable as bytes): `send` holds the elements for rank 0,
+// then rank 1, ... (`count[r]` of them each); returns what every rank sent here, in rank order.
+template <class T>
+std::vector<T> exchange(const Comm& c, const std::vector<T>& send, const std::vector<std::size_t>& count) {
+  static_assert(std::is_trivially_destructible_v<T> && std::is_standard_layout_v<T>);
+  std::vector<int> sc(c.size), rc(c.size), sd(c.size), rd(c.size);
+  for (int r = 0; r < c.size; ++r) {
+    const std::size_t bytes = count[r] * sizeof(T);
+    if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("checkpoint: more than 2 GiB of one field for one rank");
+    sc[r] = static_cast<int>(bytes);
+  }
+  MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, c.comm);
+  std::exclusive_scan(sc.begin(), sc.end(), sd.begin(), 0);
+  std::exclusive_scan(rc.begin(), rc.end(), rd.begin(), 0);
+  std::vector<T> recv(static_cast<std::size_t>(rd.back() + rc.back()) / sizeof(T));
+  MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, recv.data(), rc.data(), rd.data(), MPI_BYTE, c.comm);
+  return recv;
 }
 
 // Redistribute the owned particles so that rank r holds the r-th contiguous range of
 // global ids (splitters by regular sampling: no assumption that gids are dense), with
-// their history and bonds. Collective.
+// their history and bonds. Column by column (one alltoallv per field), so that nothing is
+// packed per particle. Collective.
 GidBlock by_gid(const Comm& c, const ParticleStore& p, const ContactHistory& h) {
   GidBlock b;
   const std::size_t n = p.n_owned;
@@ -151,45 +149,68 @@ GidBlock by_gid(const Comm& c, const ParticleStore& p, const ContactHistory& h) 
     std::sort(all.begin(), all.end());
     std::vector<GlobalId> split;  // rank r gets gids in [split[r-1], split[r])
     for (int k = 1; k < c.size && !all.empty(); ++k) split.push_back(all[static_cast<std::size_t>(k) * all.size() / c.size]);
-    std::vector<std::vector<double>> send(c.size);
+    // Particles grouped by destination (a stable counting sort), and the counts per rank of
+    // particles, history entries and bonds.
+    std::vector<int> dest(n);
+    std::vector<std::size_t> np(c.size, 0), ne(c.size, 0), nb(c.size, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      const int dest = static_cast<int>(std::upper_bound(split.begin(), split.end(), p.gid[i]) - split.begin());
-      auto& out = send[dest];
-      pack_particle(p, i, persist_field, out);
-      out.push_back(static_cast<double>(h.count(i)));
-      for (std::uint32_t k = h.offset[i]; k < h.offset[i + 1]; ++k) {
-        const PartnerHistory& e = h.entries[k];
-        out.insert(out.end(), {std::bit_cast<double>(e.partner), e.state.fs.x(), e.state.fs.y(), e.state.fs.z(),
-                               e.state.fn});
-      }
+      dest[i] = static_cast<int>(std::upper_bound(split.begin(), split.end(), p.gid[i]) - split.begin());
+      ++np[dest[i]];
+      ne[dest[i]] += h.count(i);
       const auto [b0, b1] = bond_range(h, i);
-      out.push_back(static_cast<double>(b1 - b0));
-      for (std::uint32_t k = b0; k < b1; ++k) {
-        out.push_back(std::bit_cast<double>(h.bonds[k].partner));
-        pack_bond(h.bonds[k].state, out);
-      }
+      nb[dest[i]] += b1 - b0;
     }
-    const std::vector<double> recv = alltoallv(c, send);
-    send.clear();
+    std::vector<std::size_t> start(c.size, 0);
+    std::exclusive_scan(np.begin(), np.end(), start.begin(), std::size_t{0});
+    std::vector<std::uint32_t> perm(n);
+    for (std::size_t i = 0; i < n; ++i) perm[start[dest[i]]++] = static_cast<std::uint32_t>(i);
+    dest.clear();
+    dest.shrink_to_fit();
+
     ParticleStore& q = b.own_p;
+    std::size_t nr = 0;
+    for (const FieldInfo& fi : field_table()) {
+      if (!fi.persist) continue;
+      std::visit(
+          [&](auto mem) {
+            const auto& arr = p.*mem;
+            using T = typename std::decay_t<decltype(arr)>::value_type;
+            std::vector<T> sbuf(n);
+            for (std::size_t k = 0; k < n; ++k) sbuf[k] = arr[perm[k]];
+            q.*mem = exchange(c, sbuf, np);
+            nr = (q.*mem).size();
+          },
+          fi.member);
+    }
+    q.resize(nr);  // the fields that do not persist
+    q.n_owned = nr;
+
     ContactHistory& qh = b.own_h;
+    std::vector<std::uint32_t> cnt(n), bcnt(n);
+    std::vector<PartnerHistory> ent;
+    std::vector<BondEntry> bonds;
+    ent.reserve(h.entries.size());
+    bonds.reserve(h.bonds.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = perm[k];
+      cnt[k] = static_cast<std::uint32_t>(h.count(i));
+      ent.insert(ent.end(), h.entries.begin() + h.offset[i], h.entries.begin() + h.offset[i + 1]);
+      const auto [b0, b1] = bond_range(h, i);
+      bcnt[k] = b1 - b0;
+      bonds.insert(bonds.end(), h.bonds.begin() + b0, h.bonds.begin() + b1);
+    }
+    const auto rcnt = exchange(c, cnt, np);
+    const auto rbcnt = exchange(c, bcnt, np);
+    qh.entries = exchange(c, ent, ne);
+    qh.bonds = exchange(c, bonds, nb);
     qh.offset.assign(1, 0);
     qh.bond_offset.assign(1, 0);
-    const double* in = recv.data();
-    const double* end = in + recv.size();
-    while (in < end) {
-      const std::size_t i = q.push_back_default();
-      q.n_owned = i + 1;
-      in += unpack_particle(q, i, persist_field, in);
-      const auto ne = static_cast<std::size_t>(*in++);
-      for (std::size_t k = 0; k < ne; ++k, in += 5)
-        qh.entries.push_back({std::bit_cast<GlobalId>(in[0]), ContactState{Vec3(in[1], in[2], in[3]), in[4]}});
-      qh.offset.push_back(static_cast<std::uint32_t>(qh.entries.size()));
-      const auto nb = static_cast<std::size_t>(*in++);
-      for (std::size_t k = 0; k < nb; ++k, in += 1 + kBondDoubles)
-        qh.bonds.push_back({std::bit_cast<GlobalId>(in[0]), unpack_bond(in + 1)});
-      qh.bond_offset.push_back(static_cast<std::uint32_t>(qh.bonds.size()));
+    for (std::size_t k = 0; k < nr; ++k) {
+      qh.offset.push_back(qh.offset.back() + rcnt[k]);
+      qh.bond_offset.push_back(qh.bond_offset.back() + rbcnt[k]);
     }
+    if (qh.offset.back() != qh.entries.size() || qh.bond_offset.back() != qh.bonds.size())
+      throw std::logic_error("checkpoint: history counts do not match the entries received");
     b.p = &q;
     b.h = &qh;
   }
