@@ -5,8 +5,11 @@
 namespace rockdem {
 
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
-                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks) {
+                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks,
+                                 const ThermalLaw* thermal_law) {
   ContactTally tally;
+  const bool hot = thermal_law && thermal_law->active();
+  LinearContactParams hot_law = law;
   const std::size_t n_owned = p.n_owned;
   const bool any_bonds = !pl.bonds.empty();
   for (std::size_t i = 0; i < n_owned; ++i) {
@@ -32,9 +35,17 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const Vec3 vrel = (p.v[j] - p.v[i]) - (a_j * p.w[j] + a_i * p.w[i]).cross(n);
       const double twist = 0.5 * (p.w[i] + p.w[j]).dot(n) * dt;
       Vec3 fc = Vec3::Zero();
+      // Temperature-dependent laws (core/thermal_law.hpp) at the contact temperature.
+      ThermalFactors tf;
+      const LinearContactParams* lp = &law;
+      if (hot) {
+        tf = (*thermal_law)(0.5 * (p.temp[i] + p.temp[j]));
+        hot_law.fric = law.fric * tf.friction;
+        lp = &hot_law;
+      }
       if (overlap > 0.0) {
         const double m_eff = law.has_dashpots() ? p.m[i] * p.m[j] / (p.m[i] + p.m[j]) : 0.0;
-        fc = linear_contact_force(law, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
+        fc = linear_contact_force(*lp, pl.kn[k], pl.ks[k], overlap, n, vrel, dt, m_eff, twist, s);
         ++tally.touching;
       } else if (s.active()) {
         s = ContactState{};  // the linear part carries no tension
@@ -48,7 +59,8 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
         const double dist_prev = (d - (p.v[j] - p.v[i]) * dt).norm();
         Vec3 dd = vrel * dt;
         dd += ((dist - dist_prev) - dd.dot(n)) * n;
-        const BondStatus st = update_bond(b, n, dd, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi);
+        const BondStatus st = update_bond(b, n, dd, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi,
+                                          tf.bond_stiffness, tf.bond_strength);
         if (st == BondStatus::kIntact) {
           fc += b.fn * n + b.fs;
           const Vec3 m = b.mt + b.mb;

@@ -8,6 +8,7 @@
 #include "core/contact_lists.hpp"
 #include "core/linear_contact.hpp"
 #include "core/particles.hpp"
+#include "core/thermal_law.hpp"
 #include "core/walls.hpp"
 
 namespace rockdem {
@@ -56,9 +57,11 @@ ContactForceSum contact_force_sum(const PairList& pl);
 
 // Ball-ball forces. Accumulates into p.f, p.t of both ends (ghost ends are reduced later).
 // Bonded pairs also get the parallel-bond force and moment (active whatever the gap);
-// bonds that break are appended to `breaks`.
+// bonds that break are appended to `breaks`. An active `thermal_law` scales the ball-ball
+// friction, the bond stiffnesses and the bond strengths at the contact temperature.
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
-                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks);
+                                 const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks,
+                                 const ThermalLaw* thermal_law = nullptr);
 
 // Ball-wall forces for owned particles; loads has one entry per wall.
 void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,

@@ -47,21 +47,25 @@ struct BondStresses {
   double tau_c;  // shear strength under the current normal stress [Pa]
 };
 
-inline BondStresses bond_stresses(const BondState& b, double beta, double tan_phi) {
+// `strength` scales sigma_c and c (a temperature-dependent law; 1 = as drawn).
+inline BondStresses bond_stresses(const BondState& b, double beta, double tan_phi, double strength = 1.0) {
   const double A = b.area(), I = b.inertia(), J = b.polar();
   const double sn = -b.fn / A;
   BondStresses s;
   s.sigma = sn + beta * b.mb.norm() * b.radius / I;
   s.tau = b.fs.norm() / A + beta * b.mt.norm() * b.radius / J;
-  s.tau_c = b.coh - std::min(sn, b.ten) * tan_phi;
+  const double ten = strength * b.ten;
+  s.tau_c = strength * b.coh - std::min(sn, ten) * tan_phi;
   return s;
 }
 
 // One step of the bond law. dd = relative displacement of body 2 w.r.t. body 1 at the
 // contact point over the step; dth = (w2 - w1) dt; twist = mean spin about n times dt
-// (carries the stored vectors round with the contact frame). Returns the new status.
+// (carries the stored vectors round with the contact frame). `stiffness` and `strength`
+// scale kn_b, ks_b and sigma_c, c (temperature-dependent laws; 1 = as installed).
+// Returns the new status.
 inline BondStatus update_bond(BondState& b, const Vec3& n, const Vec3& dd, const Vec3& dth, double twist,
-                              double beta, double tan_phi) {
+                              double beta, double tan_phi, double stiffness = 1.0, double strength = 1.0) {
   const double A = b.area(), I = b.inertia(), J = b.polar();
   // Follow the contact frame: keep the stored vectors in (or along) the current plane.
   project_to_plane(b.fs, n);
@@ -73,12 +77,13 @@ inline BondStatus update_bond(BondState& b, const Vec3& n, const Vec3& dd, const
   const Vec3 dds = dd - ddn * n;
   const double dthn = dth.dot(n);
   const Vec3 dthb = dth - dthn * n;
-  b.fn -= b.kn * A * ddn;
-  b.fs -= b.ks * A * dds;
-  b.mt -= b.ks * J * dthn * n;
-  b.mb -= b.kn * I * dthb;
-  const BondStresses s = bond_stresses(b, beta, tan_phi);
-  if (s.sigma >= b.ten)
+  const double kn = stiffness * b.kn, ks = stiffness * b.ks;
+  b.fn -= kn * A * ddn;
+  b.fs -= ks * A * dds;
+  b.mt -= ks * J * dthn * n;
+  b.mb -= kn * I * dthb;
+  const BondStresses s = bond_stresses(b, beta, tan_phi, strength);
+  if (s.sigma >= strength * b.ten)
     b.status = BondStatus::kTension;
   else if (s.tau >= s.tau_c)
     b.status = BondStatus::kShear;

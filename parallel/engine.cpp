@@ -23,6 +23,7 @@ void Engine::initialize() {
   halo_ = 2.0 * rmax + s_.skin;
   decomp_.setup(s_.domain, halo_, comm_);
   const long before = comm_.sum(static_cast<long>(p_.n_owned));
+  reset_thermal_reference();  // the initial temperatures are the stress-free state
   hist_.clear(p_.n_owned);
   migrate(p_, hist_, decomp_, comm_);  // to the owners of the uniform partition
   repartition();
@@ -95,6 +96,15 @@ void Engine::rebuild() {
   lists_valid_ = true;
   rebuild_requested_ = false;
   max_disp2_ = 0.0;
+  radius_growth_ = 0.0;
+  if (s_.thermal.couple_every > 0) {
+    // Conduction inside the step runs at N dt: it must be below the thermal limit.
+    const double crit = critical_thermal_now();
+    if (static_cast<double>(s_.thermal.couple_every) * dt_ > crit)
+      throw std::runtime_error(fmt::format("thermal.couple_every = {} gives a thermal step {:.3e} s above the "
+                                           "critical thermal timestep {:.3e} s", s_.thermal.couple_every,
+                                           static_cast<double>(s_.thermal.couple_every) * dt_, crit));
+  }
 }
 
 void Engine::reduce_wall_loads() {
@@ -135,7 +145,9 @@ void Engine::step() {
   max_disp2_ = disp2;
   const double half_skin = 0.5 * s_.skin;
   timers_.next(Phase::kComm);
-  const bool need = comm_.any(rebuild_requested_ || std::sqrt(max_disp2_) + wall_travel > half_skin);
+  // Thermal radius growth closes gaps like a displacement (radius_growth_ is global).
+  const bool need =
+      comm_.any(rebuild_requested_ || std::sqrt(max_disp2_) + wall_travel + radius_growth_ > half_skin);
   if (need) {
     if (comm_.max(max_disp2_) > s_.skin * s_.skin) ++counters_.dangerous;
     rebuild();
@@ -145,15 +157,19 @@ void Engine::step() {
   timers_.next(Phase::kContact);
   clear_forces(p_);
   const std::size_t nb0 = breaks_.size();
-  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_);
+  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_, &s_.thermal_law);
   for (std::size_t k = nb0; k < breaks_.size(); ++k) {
     breaks_[k].time = time_ + dt_;
     (breaks_[k].mode == BondStatus::kTension ? broken_tension_ : broken_shear_) += 1;
   }
   compute_wall_forces(p_, wpairs_, walls_, s_.contact, dt_, loads_);
+  const long every = s_.thermal.couple_every;
+  const bool heat_now = every > 0 && (step_ + 1) % every == 0;
+  if (heat_now) conduct(static_cast<double>(every) * dt_, false);  // the heat rides on the force reverse
   timers_.next(Phase::kComm);
   halo_plan_.reverse(p_, comm_);
   reduce_wall_loads();
+  if (heat_now) finish_conduction(static_cast<double>(every) * dt_);
   timers_.next(Phase::kIntegrate);
   update_velocities(p_, s_.motion, dt_);
   time_ += dt_;

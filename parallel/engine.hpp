@@ -16,6 +16,7 @@
 #include "core/integrate.hpp"
 #include "core/linear_contact.hpp"
 #include "core/particles.hpp"
+#include "core/thermal.hpp"
 #include "core/timers.hpp"
 #include "core/walls.hpp"
 #include "parallel/comm.hpp"
@@ -36,6 +37,16 @@ struct EngineSettings {
   double radius_hint = 0.0;       // largest radius expected later (sizes the cell grid)
   double rebalance_threshold = 1.2;  // max/avg owned particles that triggers METIS
   int rebalance_every = 20;          // rebuilds between imbalance checks
+  ThermalParams thermal;             // conduction and expansion (core/thermal.hpp)
+  ThermalLaw thermal_law;            // temperature-dependent stiffness/strength/friction
+};
+
+// Global thermal quantities; computed collectively by Engine::thermal_stats().
+struct ThermalStats {
+  double t_min = 0, t_max = 0, t_mean = 0;  // particle temperatures [K]
+  double heat_content = 0;                   // sum m c_v T [J]
+  double pending = 0;                        // max |T - temp_ref| [K]: strain not yet applied
+  long pipes = 0, wall_pipes = 0;            // active pipes at the last conduction pass
 };
 
 // Global (all-rank) quantities; computed collectively by Engine::stats().
@@ -100,6 +111,25 @@ class Engine {
 
   GlobalStats stats() const;  // collective
 
+  // --- heat (parallel/engine_thermal.cpp; physics.md §8-9) ---
+  // One explicit conduction step of dt_th [s] (collective): pipe powers, reverse sum of the
+  // heat to owners, temperatures of owned non-fixed particles; walls' heat_flow updated.
+  // Positions, velocities and forces are untouched (mechanics frozen).
+  void thermal_step(double dt_th);
+  // The critical thermal timestep min m c_v / sum G (collective), and the one to use:
+  // thermal.dt if set, else thermal.dt_safety times the critical one.
+  double critical_thermal_timestep();
+  double thermal_timestep();
+  // Turns `fraction` of every particle's pending temperature change T - temp_ref into
+  // strain (ball radii, bond normal forces) and advances temp_ref (collective). Radius
+  // growth is tracked against the skin; the next step rebuilds when needed.
+  void apply_thermal_strains(double fraction = 1.0);
+  // temp_ref = T for every particle: the current temperatures become the stress-free state.
+  void reset_thermal_reference();
+  ThermalStats thermal_stats() const;  // collective
+  double thermal_time() const { return thermal_time_; }
+  long thermal_steps() const { return thermal_steps_; }
+
   // --- checkpoint support ---
   // The contact history as of now (from the live lists), per owned particle.
   ContactHistory current_history() const;
@@ -126,6 +156,10 @@ class Engine {
   long intact_bonds() const;
   void update_timestep();  // collective
   void maybe_rebalance();
+  void ensure_lists();                   // collective: rebuild if the lists are stale
+  void conduct(double dt_th, bool reverse);  // one conduction pass (see thermal_step)
+  void finish_conduction(double dt_th);
+  double critical_thermal_now();         // the lists must be valid
 
   Comm comm_;
   EngineSettings s_;
@@ -147,6 +181,10 @@ class Engine {
   double halo_ = 0.0;
   double max_disp2_ = 0.0;
   long step_ = 0;
+  double radius_growth_ = 0.0;  // largest thermal radius growth since the last build [m]
+  double thermal_time_ = 0.0;
+  long thermal_steps_ = 0;
+  ThermalTally thermal_tally_;
   bool rebuild_requested_ = true;
   bool initialized_ = false;
   bool lists_valid_ = false;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/rng.hpp"
+#include "scenarios/thermal_config.hpp"
 
 namespace rockdem {
 
@@ -55,6 +56,8 @@ EngineSettings read_engine_settings(Config& cfg) {
   s.dt_max = cfg.get_double("engine.dt_max", 1.0e-5, Range::positive());
   s.rebalance_threshold = cfg.get_double("engine.rebalance_threshold", 1.2, {1.0, std::nullopt, false, true});
   s.rebalance_every = static_cast<int>(cfg.get_int("engine.rebalance_every", 20, Range::non_negative()));
+  s.thermal = read_thermal_params(cfg);
+  s.thermal_law = read_thermal_law(cfg);
   return s;
 }
 

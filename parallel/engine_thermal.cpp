@@ -1,0 +1,140 @@
+// The Engine's thermal part (physics.md §8-9): conduction steps, the thermal timestep and
+// the application of thermal strains. The kernels live in core/thermal.*; this file adds
+// the halo traffic and the reductions.
+//
+// Communication per thermal_step: the temperatures forward to the ghosts (one double per
+// ghost), the heat back to the owners (one double per ghost), and one allreduce of the
+// walls' heat flows. Inside Engine::step (thermal.couple_every = N) the temperatures already
+// travel with the step's forward update and the heat with its force reverse, so conduction
+// adds no message.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "parallel/engine.hpp"
+
+namespace rockdem {
+
+namespace {
+template <auto Member>
+bool is_field(const FieldInfo& f) {
+  using M = std::vector<double> ParticleStore::*;
+  return std::holds_alternative<M>(f.member) && std::get<M>(f.member) == Member;
+}
+bool temperature_fields(const FieldInfo& f) {
+  return is_field<&ParticleStore::temp>(f) || is_field<&ParticleStore::temp_ref>(f);
+}
+bool radius_fields(const FieldInfo& f) {
+  return is_field<&ParticleStore::r>(f) || is_field<&ParticleStore::temp_ref>(f);
+}
+bool heat_field(const FieldInfo& f) { return is_field<&ParticleStore::heat>(f); }
+
+void zero_heat(ParticleStore& p, std::size_t from) { std::fill(p.heat.begin() + from, p.heat.end(), 0.0); }
+}  // namespace
+
+void Engine::ensure_lists() {
+  if (!initialized_) throw std::logic_error("Engine thermal call before initialize");
+  if (comm_.any(!lists_valid_ || rebuild_requested_ || radius_growth_ > 0.5 * s_.skin)) rebuild();
+}
+
+void Engine::conduct(double dt_th, bool reverse) {
+  timers_.next(Phase::kHeat);
+  zero_heat(p_, 0);
+  std::vector<double> wall_heat;
+  thermal_tally_ = accumulate_pipe_heat(p_, pairs_, wpairs_, walls_, s_.thermal, wall_heat);
+  bool hot_walls = false;
+  for (const Wall& w : walls_) hot_walls |= w.temperature.has_value();
+  if (hot_walls) {
+    timers_.next(Phase::kComm);
+    comm_.sum_in_place(wall_heat);
+    for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].heat_flow = wall_heat[w];
+  }
+  if (reverse) {
+    timers_.next(Phase::kComm);
+    halo_plan_.reverse_if(p_, comm_, heat_field);
+    finish_conduction(dt_th);
+  }
+}
+
+void Engine::finish_conduction(double dt_th) {
+  timers_.next(Phase::kHeat);
+  update_temperatures(p_, s_.thermal.specific_heat, dt_th);
+  zero_heat(p_, p_.n_owned);  // ghosts' shares are summed: later reverses must add nothing
+  thermal_time_ += dt_th;
+  ++thermal_steps_;
+  if (s_.thermal.couple_every > 0 && s_.thermal.couple_expansion) apply_thermal_strains(1.0);
+}
+
+void Engine::thermal_step(double dt_th) {
+  ensure_lists();
+  timers_.next(Phase::kComm);
+  halo_plan_.forward_if(p_, comm_, temperature_fields);
+  conduct(dt_th, true);
+  timers_.next(Phase::kOther);
+}
+
+double Engine::critical_thermal_now() {
+  timers_.next(Phase::kHeat);
+  zero_heat(p_, 0);
+  accumulate_pipe_conductance(p_, pairs_, wpairs_, walls_, s_.thermal);
+  timers_.next(Phase::kComm);
+  halo_plan_.reverse_if(p_, comm_, heat_field);
+  const double crit = comm_.min(thermal_critical_timestep(p_, s_.thermal.specific_heat));
+  zero_heat(p_, 0);
+  timers_.next(Phase::kOther);
+  return crit;
+}
+
+double Engine::critical_thermal_timestep() {
+  ensure_lists();
+  return critical_thermal_now();
+}
+
+double Engine::thermal_timestep() {
+  if (s_.thermal.dt > 0.0) return s_.thermal.dt;
+  return s_.thermal.dt_safety * critical_thermal_timestep();
+}
+
+void Engine::apply_thermal_strains(double fraction) {
+  ensure_lists();
+  timers_.next(Phase::kComm);
+  halo_plan_.forward_if(p_, comm_, temperature_fields);  // bonds need both ends' increments
+  timers_.next(Phase::kHeat);
+  apply_bond_thermal_force(p_, pairs_, s_.thermal.bond_expansion, fraction, s_.thermal_law);
+  const double dr = apply_ball_expansion(p_, s_.thermal.expansion, fraction);
+  timers_.next(Phase::kComm);
+  halo_plan_.forward_if(p_, comm_, radius_fields);  // ghosts' radii for the owners' contacts
+  radius_growth_ += comm_.max(dr);
+  timers_.next(Phase::kOther);
+}
+
+void Engine::reset_thermal_reference() {
+  std::copy(p_.temp.begin(), p_.temp.end(), p_.temp_ref.begin());
+}
+
+ThermalStats Engine::thermal_stats() const {
+  const double inf = std::numeric_limits<double>::infinity();
+  double tmin = inf, tmax = -inf, sum = 0.0, q = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) {
+    tmin = std::min(tmin, p_.temp[i]);
+    tmax = std::max(tmax, p_.temp[i]);
+    sum += p_.temp[i];
+    q += p_.m[i] * s_.thermal.specific_heat * p_.temp[i];
+  }
+  std::vector<double> buf = {sum, q, static_cast<double>(p_.n_owned), static_cast<double>(thermal_tally_.pipes),
+                             static_cast<double>(thermal_tally_.wall_pipes)};
+  comm_.sum_in_place(buf);
+  ThermalStats s;
+  s.t_min = comm_.min(tmin);
+  s.t_max = comm_.max(tmax);
+  s.t_mean = buf[2] > 0 ? buf[0] / buf[2] : 0.0;
+  s.heat_content = buf[1];
+  s.pipes = std::lround(buf[3]);
+  s.wall_pipes = std::lround(buf[4]);
+  s.pending = comm_.max(pending_thermal_increment(p_));
+  return s;
+}
+
+}  // namespace rockdem
