@@ -124,6 +124,10 @@ PackPosition PackPosition::from_state(const ScenarioState& s) {
 PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& spec, const PackSettings& ps,
                            double scale0, std::uint64_t seed, PackRecorder& rec, SnapshotSeries& snaps,
                            Checkpointer* ck, const PackPosition& from) {
+  // Step budget of all stages (settle and servo may stop early): the ETA is an upper bound.
+  rec.progress().set_total(e.step_index() + ps.growth_stages * ps.stage_steps + ps.settle_steps_max +
+                           (ps.stress > 0.0 ? ps.servo_steps_max : 0));
+  rec.progress().set_interval(ps.progress_seconds);
   PackResult res;
   auto never = [](const ContainerState&, const GlobalStats&) { return false; };
   auto nothing = [] {};

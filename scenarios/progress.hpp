@@ -11,6 +11,9 @@ class Progress {
   Progress(std::string label, long total_steps, double every_seconds);
   void update(long done, double sim_time, const std::string& extra = {});
   double elapsed() const;
+  // The expected total (an upper bound is fine: the ETA is then an upper bound too).
+  void set_total(long total) { total_ = total; }
+  void set_interval(double seconds) { every_ = seconds; }
 
  private:
   using Clock = std::chrono::steady_clock;
