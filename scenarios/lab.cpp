@@ -67,7 +67,7 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   packed_ = SpecimenState::save(e);
 }
 
-LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test) {
+LabOutcome Lab::bond(const MicroParams& m) {
   Engine& e = *engine_;
   LinearContactParams& law = e.settings().contact;
   law.emod = m.emod;
@@ -86,6 +86,14 @@ LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, 
   out.porosity = box_->measure(e, g.ball_volume).porosity;
   log::info("specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), dt {:.3e} s", out.particles,
             out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles), e.dt());
+  return out;
+}
+
+LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test,
+                    const Conditioning& condition) {
+  Engine& e = *engine_;
+  LabOutcome out = bond(m);
+  if (condition) condition(e, *box_);
   const SpecimenState bonded = SpecimenState::save(e);
   std::vector<double> s3, s1;
   for (std::size_t t = 0; t < setup_.confinements.size(); ++t) {

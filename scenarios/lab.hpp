@@ -2,6 +2,7 @@
 // The virtual rock lab shared by `compression` and `calibrate`: one packed specimen
 // (genesis once), then any number of "bond it with these micro-parameters and run the
 // UCS / triaxial tests" sessions, each starting from the same packing.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -49,9 +50,17 @@ class Lab {
   // Packs the specimen (genesis) and keeps the packed state.
   Lab(RunContext& ctx, const LabSetup& setup);
   // Bond the packing with `m` and run every confinement. Curve and crack rows are tagged
-  // with test numbers starting at `first_test`.
-  LabOutcome run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test = 0);
+  // with test numbers starting at `first_test`. `condition`, if given, treats the bonded
+  // specimen before the tests (e.g. heating it: scenarios/heating.hpp); every test starts
+  // from the conditioned state.
+  using Conditioning = std::function<void(Engine&, const Container&)>;
+  LabOutcome run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test = 0,
+                 const Conditioning& condition = {});
+  // Only the first part of run(): restore the packing, bond it with `m`, relax. Returns the
+  // particle and bond counts and the porosity (no tests).
+  LabOutcome bond(const MicroParams& m);
   Engine& engine() { return *engine_; }
+  const Container& container() const { return *box_; }
   double elapsed() const { return rec_->elapsed(); }
 
  private:

@@ -35,5 +35,7 @@ int run_pack(RunContext& ctx);
 int run_granular_bench(RunContext& ctx);
 int run_compression(RunContext& ctx);
 int run_calibrate(RunContext& ctx);
+int run_heat(RunContext& ctx);
+int run_hot_compression(RunContext& ctx);
 
 }  // namespace rockdem

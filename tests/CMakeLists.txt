@@ -55,3 +55,12 @@ foreach(case bitwise ranks sigterm_np2 sigterm_np1 sigkill refuse info)
                    ${CMAKE_CURRENT_SOURCE_DIR}/cli/ckpt_tiny.toml)
   set_tests_properties(checkpoint_${case} PROPERTIES PROCESSORS 3 TIMEOUT 300)
 endforeach()
+
+# The thermal scenarios end to end (tests/cli/heat.sh): heating with the conductivity test on
+# 2 ranks, and hot UCS tests.
+foreach(case heat hot)
+  add_test(NAME heat_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/heat.sh ${case} $<TARGET_FILE:rockdem>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(heat_${case} PROPERTIES PROCESSORS 2 TIMEOUT 600)
+endforeach()

@@ -1,0 +1,290 @@
+#include "scenarios/heating.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "io/log.hpp"
+#include "scenarios/compression_test.hpp"
+#include "scenarios/specimen_state.hpp"
+
+namespace rockdem {
+
+HeatingSettings read_heating_settings(Config& cfg, double start_temperature, bool default_servo) {
+  HeatingSettings h;
+  h.start = start_temperature;
+  h.rate = cfg.get_double("heat.rate_C_per_min", 10.0, Range::positive()) / 60.0;
+  h.hold = cfg.get_double("heat.hold_h", 4.0, Range::non_negative()) * 3600.0;
+  h.settle_fraction = cfg.get_double("heat.settle_fraction", h.settle_fraction, {0.0, 1.0, false, false});
+  h.strain_increment = cfg.get_double("heat.strain_increment", h.strain_increment, Range::positive());
+  h.relax_steps = cfg.get_int("heat.relax_steps", h.relax_steps, Range::non_negative());
+  h.relax_min = cfg.get_int("heat.relax_steps_min", h.relax_min, Range::non_negative());
+  h.relax_ratio = cfg.get_double("heat.relax_ratio", h.relax_ratio, Range::positive());
+  h.servo_walls = cfg.get_choice("heat.walls", default_servo ? "servo" : "fixed", {"fixed", "servo"}) == "servo";
+  h.servo_stress = cfg.get_double("heat.servo_stress", cfg.get_double("pack.stress", 1.0e5, Range::non_negative()),
+                                  Range::non_negative());
+  h.record_every = cfg.get_int("heat.record_every", h.record_every, {1.0, std::nullopt});
+  const auto snaps = cfg.get_double_list("heat.snapshot_steps", {500, 1000, 2000, 3000}, Range::non_negative());
+  h.snapshot_steps.clear();
+  for (double s : snaps) h.snapshot_steps.push_back(std::lround(s));
+  h.progress_seconds = cfg.get_double("output.progress_seconds", h.progress_seconds, Range::positive());
+  return h;
+}
+
+HeatingRecorder::HeatingRecorder(const std::filesystem::path& out, const Comm& comm)
+    : series((out / "heating.csv").string(), columns(), comm.root()),
+      cracks((out / "heating_cracks.csv").string(), crack_columns(), comm.root()),
+      snaps((out / "snapshots_heating").string(), "heating") {}
+
+std::vector<std::string> HeatingRecorder::columns() {
+  return {"time", "thermal_step", "wall_T", "T_min", "T_mean", "T_max", "pending", "contacts", "force_contacts",
+          "bonds", "broken_tension", "broken_shear", "max_contact_force", "mean_contact_force", "wall_heat",
+          "strain_increments", "mech_steps", "sigma_lateral", "sigma_top", "sigma_bottom"};
+}
+
+double max_contact_force(const Engine& e) {
+  const PairList& pl = e.pairs();
+  const bool bonds = pl.bond.size() == pl.state.size();
+  double m = 0.0;
+  for (std::size_t k = 0; k < pl.state.size(); ++k) {
+    double fn = pl.state[k].fn;
+    Vec3 fs = pl.state[k].fs;
+    if (bonds && pl.bond[k] >= 0) {
+      fn += pl.bonds[pl.bond[k]].fn;
+      fs += pl.bonds[pl.bond[k]].fs;
+    }
+    m = std::max(m, fn * fn + fs.squaredNorm());
+  }
+  return std::sqrt(e.comm().max(m));
+}
+
+namespace {
+
+std::vector<int> heater_walls(const Container& box) {
+  std::vector<int> w = {box.bottom(), box.top()};
+  w.insert(w.end(), box.lateral().begin(), box.lateral().end());
+  return w;
+}
+
+void log_breaks(Engine& e, int stage, double time, CsvWriter& cracks) {
+  std::vector<double> mine;
+  for (const BondBreak& b : e.take_breaks())
+    mine.insert(mine.end(), {static_cast<double>(stage), time, static_cast<double>(b.a), static_cast<double>(b.b),
+                             b.point.x(), b.point.y(), b.point.z(), b.normal.x(), b.normal.y(), b.normal.z(),
+                             b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs, b.radius});
+  const std::vector<double> all = gather_to_root(e.comm(), mine);
+  const std::size_t w = crack_columns().size();
+  for (std::size_t k = 0; k + w <= all.size(); k += w)
+    cracks.row(std::vector<double>(all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(k + w)));
+}
+
+// Mechanical relaxation after a strain increment; returns the steps taken.
+long relax(Engine& e, const Container& box, const HeatingSettings& hs) {
+  const ServoParams sp{hs.servo_stress, hs.servo_alpha, hs.servo_vmax};
+  if (!hs.servo_walls) box.stop(e);
+  long k = 0;
+  while (k < hs.relax_steps) {
+    e.step();
+    ++k;
+    if (hs.servo_walls) box.servo(e, box.measure(e, 1.0), sp, sp);
+    if (k >= hs.relax_min && k % 25 == 0 && e.stats().unbalanced_ratio() < hs.relax_ratio) break;
+  }
+  box.stop(e);
+  return k;
+}
+
+}  // namespace
+
+HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, const HeatingSettings& hs,
+                             HeatingRecorder* rec) {
+  auto& walls = e.walls();
+  const std::vector<int> heaters = heater_walls(box);
+  const double tw0 = walls[box.bottom()].temperature.value_or(hs.start);
+  const double ramp = std::abs(target - tw0) / hs.rate;
+  const double sign = target >= tw0 ? 1.0 : -1.0;
+  HeatingOutcome out;
+  out.target = target;
+  const double t_offset = rec ? rec->time_offset : 0.0;
+  const int stage = static_cast<int>(std::lround(target - 273.15));
+  Progress progress(fmt::format("heat to {:.0f} C", target - 273.15), 0, hs.progress_seconds);
+  const GlobalStats g0 = e.stats();  // bond breaks are counted from here
+  double dt = e.thermal_timestep();
+  log::info("heating to {:.2f} K ({:.0f} C): walls from {:.2f} K at {:.3g} K/min (ramp {:.0f} s), hold up to {:.0f} s, "
+            "thermal dt {:.4g} s, walls {}", target, target - 273.15, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
+            hs.servo_walls ? fmt::format("servo at {:.3g} Pa", hs.servo_stress) : std::string("fixed"));
+  box.stop(e);
+  double t = 0.0, q_peak = 0.0;
+  auto record = [&](const ThermalStats& ts, double tw) {
+    if (!rec) return;
+    const GlobalStats g = e.stats();
+    const ContainerState cs = box.measure(e, g.ball_volume);
+    double q = 0.0;
+    for (int w : heaters) q += walls[w].heat_flow;
+    rec->series.row({t_offset + t, static_cast<double>(rec->thermal_steps), tw, ts.t_min, ts.t_mean, ts.t_max,
+                     ts.pending, static_cast<double>(g.contacts), static_cast<double>(g.force_contacts),
+                     static_cast<double>(g.bonds), static_cast<double>(g.broken_tension - rec->broken_base[0]),
+                     static_cast<double>(g.broken_shear - rec->broken_base[1]), max_contact_force(e),
+                     g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0, q,
+                     static_cast<double>(out.strain_increments), static_cast<double>(out.mech_steps),
+                     cs.sigma_lateral, cs.sigma_top, cs.sigma_bottom});
+  };
+  for (;;) {
+    const double tw = t >= ramp ? target : tw0 + sign * hs.rate * t;
+    for (int w : heaters) walls[w].temperature = tw;
+    e.thermal_step(dt);
+    t += dt;
+    ++out.thermal_steps;
+    if (rec) ++rec->thermal_steps;
+    const ThermalStats ts = e.thermal_stats();
+    double q = 0.0;
+    for (int w : heaters) q += walls[w].heat_flow;
+    q_peak = std::max(q_peak, std::abs(q));
+    const bool holding = t >= ramp;
+    const bool done = holding && (t - ramp >= hs.hold || std::abs(q) <= hs.settle_fraction * q_peak);
+    if (ts.pending >= hs.strain_increment || done) {
+      e.apply_thermal_strains();
+      out.mech_steps += relax(e, box, hs);
+      ++out.strain_increments;
+      dt = e.thermal_timestep();  // the network changes as contacts open and close
+      if (rec) log_breaks(e, stage, t_offset + t, rec->cracks);
+    }
+    if (rec && (out.thermal_steps % hs.record_every == 0 || done)) record(ts, tw);
+    if (rec && std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end())
+      rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, t_offset + t);
+    progress.update(out.thermal_steps, t,
+                    fmt::format("wall {:.1f} K, T {:.1f}..{:.1f} K, {} strain increments", tw, ts.t_min, ts.t_max,
+                                out.strain_increments));
+    if (done) break;
+  }
+  const GlobalStats g = e.stats();
+  const ThermalStats ts = e.thermal_stats();
+  out.time = t_offset + t;
+  out.t_min = ts.t_min;
+  out.t_mean = ts.t_mean;
+  out.t_max = ts.t_max;
+  out.contacts = g.contacts;
+  out.force_contacts = g.force_contacts;
+  out.bonds = g.bonds;
+  out.broken_tension = g.broken_tension - g0.broken_tension;
+  out.broken_shear = g.broken_shear - g0.broken_shear;
+  out.max_contact_force = max_contact_force(e);
+  out.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
+  for (int w : heaters) out.wall_heat += walls[w].heat_flow;
+  long cold = 0;
+  for (std::size_t i = 0; i < e.particles().n_owned; ++i) cold += std::abs(e.particles().temp[i] - target) > 1.0;
+  out.unheated = e.comm().sum(cold);
+  if (rec) {
+    rec->time_offset = out.time;
+    rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, out.time);
+  }
+  log::info("heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
+            "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles without pipes left behind), {} contacts, max contact force "
+            "{:.4g} N, bonds broken {} tension + {} shear",
+            target - 273.15, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
+            out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear);
+  return out;
+}
+
+ConductivityResult measure_conductivity(Engine& e, const Container& box, double density, double start,
+                                        double delta_t, double cut_time) {
+  ConductivityResult c;
+  c.cut_time = cut_time;
+  const SpecimenState saved = SpecimenState::save(e);
+  auto& walls = e.walls();
+  for (Wall& w : walls) w.temperature.reset();  // the lateral wall is adiabatic
+  walls[box.top()].temperature = start + delta_t;
+  walls[box.bottom()].temperature = start;
+  const GlobalStats g = e.stats();
+  const ContainerState cs = box.measure(e, g.ball_volume);
+  c.height = cs.height;
+  c.area = cs.volume / cs.height;
+  c.porosity = cs.porosity;
+  const double zb = std::get<PlaneWall>(walls[box.bottom()].shape).point.z();
+  ParticleStore& p = e.particles();
+  for (std::size_t i = 0; i < p.n_owned; ++i)  // start near the steady state
+    p.temp[i] = start + delta_t * std::clamp((p.x[i].z() - zb) / c.height, 0.0, 1.0);
+  const double dt = e.thermal_timestep();
+  const long max_steps = 400000;
+  for (long k = 1; k <= max_steps; ++k) {
+    e.thermal_step(dt);
+    ++c.thermal_steps;
+    if (k % 200 != 0 || k < 1000) continue;
+    const double qt = walls[box.top()].heat_flow, qb = walls[box.bottom()].heat_flow;
+    if (std::abs(qt + qb) < 1e-4 * std::abs(qt)) {
+      c.converged = true;
+      break;
+    }
+  }
+  c.q = 0.5 * (walls[box.top()].heat_flow - walls[box.bottom()].heat_flow);
+  // Interior gradient by least squares over the middle half of the height.
+  double s[5] = {0, 0, 0, 0, 0};  // n, sum z, sum z^2, sum T, sum z T
+  double lz = 0.0, rsum = 0.0, msum = 0.0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) {
+    rsum += p.r[i];
+    msum += p.m[i];
+    const double z = p.x[i].z() - zb;
+    if (z < 0.25 * c.height || z > 0.75 * c.height) continue;
+    s[0] += 1;
+    s[1] += z;
+    s[2] += z * z;
+    s[3] += p.temp[i];
+    s[4] += z * p.temp[i];
+  }
+  const PairList& pl = e.pairs();
+  const bool bonds = pl.bond.size() == pl.j.size();
+  long pipes = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) {
+      const Vec3 d = p.x[pl.j[k]] - p.x[i];
+      if (!pipe_active(d.squaredNorm(), p.r[i] + p.r[pl.j[k]], bonds && pl.bond[k] >= 0)) continue;
+      lz += d.z() * d.z() / d.norm();  // L n_z^2
+      ++pipes;
+    }
+  std::vector<double> buf = {s[0], s[1], s[2], s[3], s[4], lz, rsum, msum, static_cast<double>(pipes)};
+  e.comm().sum_in_place(buf);
+  const double n = buf[0];
+  const double slope = (n * buf[4] - buf[1] * buf[3]) / (n * buf[2] - buf[1] * buf[1]);
+  const double eta = e.settings().thermal.resistance;
+  const double volume = c.area * c.height;
+  const double np = static_cast<double>(g.particles);
+  c.k_gradient = c.q / (c.area * slope);
+  c.k_overall = c.q * c.height / (c.area * delta_t);
+  c.k_network = buf[5] / (eta * volume);
+  c.mean_radius = buf[6] / np;
+  c.coordination = 2.0 * buf[8] / np;
+  c.k_formula = c.coordination * (1.0 - c.porosity) / (4.0 * std::numbers::pi * eta * c.mean_radius * c.mean_radius);
+  const double cv = e.settings().thermal.specific_heat;
+  c.diffusivity = c.k_gradient / (density * (1.0 - c.porosity) * cv);
+  c.diffusion_length = std::sqrt(c.diffusivity * cut_time);
+  c.tau_wall = (buf[7] / np) * cv * e.settings().thermal.eta_wall() * c.mean_radius;
+  c.heated_fraction = 1.0 - std::exp(-cut_time / c.tau_wall);
+  saved.load(e);
+  return c;
+}
+
+std::string conductivity_markdown(const ConductivityResult& c, double eta) {
+  std::string s;
+  s += fmt::format("Steady 1-D conduction between the platens (eta = {:.4g} K/(W m), {} thermal steps, {}):\n\n",
+                   eta, c.thermal_steps, c.converged ? "converged to |Q_top + Q_bottom| < 1e-4 Q" : "NOT converged");
+  s += "| quantity | value |\n|---|---|\n";
+  s += fmt::format("| heat flow Q (W) | {:.5g} |\n", c.q);
+  s += fmt::format("| k from the interior gradient, Q / (A dT/dz) (W/(m K)) | {:.4g} |\n", c.k_gradient);
+  s += fmt::format("| k overall, Q H / (A dT), wall pipes included (W/(m K)) | {:.4g} |\n", c.k_overall);
+  s += fmt::format("| k of the pipe network, (1/V) sum L n_z^2 / eta (W/(m K)) | {:.4g} |\n", c.k_network);
+  s += fmt::format("| k from physics.md §8.4, Z (1 - n) / (4 pi eta R^2) (W/(m K)) | {:.4g} |\n", c.k_formula);
+  s += fmt::format("| pipes per particle Z, porosity n, mean radius R | {:.3f}, {:.4f}, {:.4g} mm |\n", c.coordination,
+                   c.porosity, c.mean_radius * 1e3);
+  s += fmt::format("| diffusivity kappa = k / (rho (1 - n) c_v) (m^2/s) | {:.4g} |\n", c.diffusivity);
+  s += fmt::format("| diffusion length sqrt(kappa t) over a {:.3g} s cut (mm) | {:.4g} ({:.3f} mean radii) |\n",
+                   c.cut_time, c.diffusion_length * 1e3, c.diffusion_length / c.mean_radius);
+  s += fmt::format("| time constant of a ball on a hot wall, m c_v eta R (s) | {:.4g} |\n", c.tau_wall);
+  s += fmt::format("| share of the wall-ball temperature difference it closes in the cut | {:.3g} % |\n",
+                   100.0 * c.heated_fraction);
+  s += "\nphysics.md §8.4 predicts k ~ 0.36-0.47 W/(m K) for the study's eta (sandstone: 2-3). Over a cut of "
+       "0.1 s heat does not get past the particles touching the hob.\n";
+  return s;
+}
+
+}  // namespace rockdem
