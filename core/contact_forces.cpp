@@ -6,7 +6,7 @@ namespace rockdem {
 
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
                                  const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks,
-                                 const ThermalLaw* thermal_law) {
+                                 const ThermalLaw* thermal_law, double pipe_inv_eta) {
   ContactTally tally;
   const bool hot = thermal_law && thermal_law->active();
   LinearContactParams hot_law = law;
@@ -28,6 +28,11 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       }
       const double dist = std::sqrt(dist2);
       const Vec3 n = d * (1.0 / dist);
+      if (pipe_inv_eta > 0.0) {
+        const double q = (p.temp[i] - p.temp[j]) * (pipe_inv_eta / dist);  // i -> j [W]
+        p.heat[i] -= q;
+        p.heat[j] += q;
+      }
       const double overlap = rsum - dist;  // negative: a bonded pair with a gap
       // Contact point in the middle of the overlap (or gap) region: the arms from the two
       // centres are a_i n and -a_j n, so each cross product with an arm is one with n.

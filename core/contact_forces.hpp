@@ -59,9 +59,12 @@ ContactForceSum contact_force_sum(const PairList& pl);
 // Bonded pairs also get the parallel-bond force and moment (active whatever the gap);
 // bonds that break are appended to `breaks`. An active `thermal_law` scales the ball-ball
 // friction, the bond stiffnesses and the bond strengths at the contact temperature.
+// pipe_inv_eta > 0 fuses conduction into the loop: every active pair (touching or bonded,
+// exactly the pipes of core/thermal.hpp) adds its pipe power (T_i - T_j) / (eta d) into
+// p.heat of both ends, bit for bit what accumulate_pipe_heat computes.
 ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearContactParams& law,
                                  const BondLaw& bond_law, double dt, std::vector<BondBreak>& breaks,
-                                 const ThermalLaw* thermal_law = nullptr);
+                                 const ThermalLaw* thermal_law = nullptr, double pipe_inv_eta = 0.0);
 
 // Ball-wall forces for owned particles; loads has one entry per wall.
 void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wall> walls,

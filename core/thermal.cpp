@@ -11,11 +11,13 @@ namespace {
 // Visits every active pipe: ball-ball f(i, j, G) and ball-wall g(i, w, G).
 template <class PairFn, class WallFn>
 ThermalTally for_each_pipe(const ParticleStore& p, const PairList& pl, const WallPairList& wl,
-                           std::span<const Wall> walls, const ThermalParams& tp, PairFn&& f, WallFn&& g) {
+                           std::span<const Wall> walls, const ThermalParams& tp, PairFn&& f, WallFn&& g,
+                           bool pairs = true) {
   ThermalTally tally;
   const bool bonds = pl.bond.size() == pl.j.size();
+  const std::size_t n_pairs = pairs ? p.n_owned : 0;
   const double inv_eta = 1.0 / tp.resistance;
-  for (std::size_t i = 0; i < p.n_owned; ++i) {
+  for (std::size_t i = 0; i < n_pairs; ++i) {
     const Vec3 xi = p.x[i];
     const double ri = p.r[i];
     for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) {
@@ -64,6 +66,21 @@ ThermalTally accumulate_pipe_heat(ParticleStore& p, const PairList& pl, const Wa
         p.heat[i] += q;
         wall_heat[w] += q;
       });
+}
+
+long accumulate_wall_pipe_heat(ParticleStore& p, const WallPairList& wl, std::span<const Wall> walls,
+                               const ThermalParams& tp, std::vector<double>& wall_heat) {
+  wall_heat.assign(walls.size(), 0.0);
+  const PairList none;
+  return for_each_pipe(
+             p, none, wl, walls, tp, [](std::size_t, std::uint32_t, double) {},
+             [&](std::size_t i, std::uint16_t w, double g) {
+               const double q = (*walls[w].temperature - p.temp[i]) * g;  // wall -> i [W]
+               p.heat[i] += q;
+               wall_heat[w] += q;
+             },
+             false)
+      .wall_pipes;
 }
 
 void accumulate_pipe_conductance(ParticleStore& p, const PairList& pl, const WallPairList& wl,

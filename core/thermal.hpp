@@ -64,6 +64,11 @@ ThermalTally accumulate_pipe_heat(ParticleStore& p, const PairList& pl, const Wa
                                   std::span<const Wall> walls, const ThermalParams& tp,
                                   std::vector<double>& wall_heat);
 
+// Only the ball-wall part of accumulate_pipe_heat (the ball-ball part fused into the contact
+// loop: compute_pair_forces with pipe_inv_eta). Returns the active wall pipes.
+long accumulate_wall_pipe_heat(ParticleStore& p, const WallPairList& wl, std::span<const Wall> walls,
+                               const ThermalParams& tp, std::vector<double>& wall_heat);
+
 // Adds the conductance of every active pipe into p.heat of both ends [W/K] (scratch for the
 // thermal timestep; reduce it like heat before use).
 void accumulate_pipe_conductance(ParticleStore& p, const PairList& pl, const WallPairList& wl,

@@ -156,16 +156,18 @@ void Engine::step() {
   }
   timers_.next(Phase::kContact);
   clear_forces(p_);
+  const long every = s_.thermal.couple_every;
+  const bool heat_now = every > 0 && (step_ + 1) % every == 0;
+  if (heat_now) std::fill(p_.heat.begin(), p_.heat.end(), 0.0);  // conduction fused into the contact loop
   const std::size_t nb0 = breaks_.size();
-  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_, &s_.thermal_law);
+  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_, &s_.thermal_law,
+                               heat_now ? 1.0 / s_.thermal.resistance : 0.0);
   for (std::size_t k = nb0; k < breaks_.size(); ++k) {
     breaks_[k].time = time_ + dt_;
     (breaks_[k].mode == BondStatus::kTension ? broken_tension_ : broken_shear_) += 1;
   }
   compute_wall_forces(p_, wpairs_, walls_, s_.contact, dt_, loads_);
-  const long every = s_.thermal.couple_every;
-  const bool heat_now = every > 0 && (step_ + 1) % every == 0;
-  if (heat_now) conduct(static_cast<double>(every) * dt_, false);  // the heat rides on the force reverse
+  if (heat_now) conduct(static_cast<double>(every) * dt_, true);  // the heat rides on the force reverse
   timers_.next(Phase::kComm);
   halo_plan_.reverse(p_, comm_);
   reduce_wall_loads();

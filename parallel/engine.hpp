@@ -157,7 +157,7 @@ class Engine {
   void update_timestep();  // collective
   void maybe_rebalance();
   void ensure_lists();                   // collective: rebuild if the lists are stale
-  void conduct(double dt_th, bool reverse);  // one conduction pass (see thermal_step)
+  void conduct(double dt_th, bool in_step);  // one conduction pass (see thermal_step)
   void finish_conduction(double dt_th);
   double critical_thermal_now();         // the lists must be valid
 

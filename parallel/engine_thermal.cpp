@@ -39,11 +39,17 @@ void Engine::ensure_lists() {
   if (comm_.any(!lists_valid_ || rebuild_requested_ || radius_growth_ > 0.5 * s_.skin)) rebuild();
 }
 
-void Engine::conduct(double dt_th, bool reverse) {
+void Engine::conduct(double dt_th, bool in_step) {
   timers_.next(Phase::kHeat);
-  zero_heat(p_, 0);
   std::vector<double> wall_heat;
-  thermal_tally_ = accumulate_pipe_heat(p_, pairs_, wpairs_, walls_, s_.thermal, wall_heat);
+  if (in_step) {
+    // The ball-ball pipes were summed into p.heat by the contact loop of this step.
+    thermal_tally_.pipes = tally_.touching;
+    thermal_tally_.wall_pipes = accumulate_wall_pipe_heat(p_, wpairs_, walls_, s_.thermal, wall_heat);
+  } else {
+    zero_heat(p_, 0);
+    thermal_tally_ = accumulate_pipe_heat(p_, pairs_, wpairs_, walls_, s_.thermal, wall_heat);
+  }
   bool hot_walls = false;
   for (const Wall& w : walls_) hot_walls |= w.temperature.has_value();
   if (hot_walls) {
@@ -51,7 +57,7 @@ void Engine::conduct(double dt_th, bool reverse) {
     comm_.sum_in_place(wall_heat);
     for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].heat_flow = wall_heat[w];
   }
-  if (reverse) {
+  if (!in_step) {
     timers_.next(Phase::kComm);
     halo_plan_.reverse_if(p_, comm_, heat_field);
     finish_conduction(dt_th);
@@ -71,7 +77,7 @@ void Engine::thermal_step(double dt_th) {
   ensure_lists();
   timers_.next(Phase::kComm);
   halo_plan_.forward_if(p_, comm_, temperature_fields);
-  conduct(dt_th, true);
+  conduct(dt_th, false);
   timers_.next(Phase::kOther);
 }
 

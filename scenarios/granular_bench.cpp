@@ -3,6 +3,8 @@
 // runs a fixed number of steps of Hookean contacts with tangential history and Coulomb
 // friction, timing only the stepping loop. Prints and writes particle-steps/s and
 // peak memory, for benchmarks/run_w1.py to compare with LAMMPS and LIGGGHTS.
+// bench.conduction = true makes it W3 (benchmarks/run_w3.py): W1 plus pipe conduction in
+// every step (thermal.couple_every = 1, no expansion), bottom half at 600 K, top half 300 K.
 #include <chrono>
 #include <fstream>
 #include <string>
@@ -50,6 +52,13 @@ int run_granular_bench(RunContext& ctx) {
   es.motion.local_damping = cfg.get_double("motion.local_damping", 0.0, Range::between(0.0, 1.0));
   es.dt = cfg.get_double("engine.dt", 1.0e-7, Range::positive());
   es.skin = cfg.get_double("engine.skin", 1.0e-4, Range::positive());
+  const bool conduction = cfg.get_bool("bench.conduction", false);
+  if (conduction) {
+    es.thermal.resistance = cfg.get_double("thermal.resistance", es.thermal.resistance, Range::positive());
+    es.thermal.specific_heat = cfg.get_double("thermal.specific_heat", es.thermal.specific_heat, Range::positive());
+    es.thermal.couple_every = 1;
+    es.thermal.couple_expansion = false;
+  }
   cfg.check_unknown();
   write_run_info(ctx.comm, ctx.out, cfg, "granular_bench", ctx.seed, ctx.command_line);
 
@@ -58,6 +67,10 @@ int run_granular_bench(RunContext& ctx) {
   Container box(e, Container::Shape::kBox, size, es.contact.fric);
   e.settings().domain = box.bounding_box(2e-3);
   const long n = read_packing(ctx.comm, e.particles(), packing, density);
+  if (conduction) {
+    ParticleStore& p = e.particles();
+    for (std::size_t i = 0; i < p.n_owned; ++i) p.temp[i] = p.x[i].z() < 0.5 * size.z() ? 600.0 : 300.0;
+  }
   e.initialize();
   e.step();  // first step outside the timing (allocations)
   e.timers().reset();
@@ -83,16 +96,21 @@ int run_granular_bench(RunContext& ctx) {
       spread(static_cast<double>(e.particles().n_owned)), spread(static_cast<double>(hs.ghosts)),
       spread(8.0 * static_cast<double>(hs.sent_per_step + hs.reduced_per_step)), spread(static_cast<double>(hs.neighbors)),
       spread(busy));
+  const ThermalStats ts = e.thermal_stats();  // collective
   if (ctx.comm.root()) {
     log::info("{}", table);
+    if (conduction)
+      log::info("W3 heat: {} thermal steps, T mean {:.12g} K, min {:.6g} K, max {:.6g} K, heat content {:.12g} J, "
+                "{} pipes", e.thermal_steps(), ts.t_mean, ts.t_min, ts.t_max, ts.heat_content, ts.pipes);
     const std::string json = fmt::format(
-        "{{\"code\": \"rockdem\", \"workload\": \"W1\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
+        "{{\"code\": \"rockdem\", \"workload\": \"{}\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
         "\"seconds\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"per_core\": {:.6g}, "
         "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}, {}}}\n",
-        n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds, halo_json);
+        conduction ? "W3" : "W1", n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n,
+        e.counters().rebuilds, halo_json);
     write_text_atomic(ctx.out / "bench.json", json);
-    log::info("W1: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle",
-              n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n);
+    log::info("{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle",
+              conduction ? "W3" : "W1", n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n);
   }
   return 0;
 }

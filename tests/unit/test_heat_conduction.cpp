@@ -235,3 +235,38 @@ TEST_CASE("thermal steps leave the mechanics untouched", "[heat]") {
     CHECK(p.r[i] == before.r[i]);
   }
 }
+
+TEST_CASE("conduction inside the step (thermal.couple_every) equals separate thermal steps, bit for bit", "[heat]") {
+  // The same chain between two wall temperatures, once with Engine::thermal_step(N dt) and
+  // once with the conduction fused into the contact loop every N-th mechanical step.
+  const std::vector<double> radii = {0.5e-3, 0.8e-3, 0.6e-3, 0.7e-3, 0.55e-3};
+  const auto z = chain_positions(radii, radii[0] * (1.0 - 1e-6));
+  const double z_top = z.back() + radii.back() * (1.0 - 1e-6);
+  auto make = [&](long every) {
+    EngineSettings s = heat_settings();
+    s.dt = 0.05;  // the balls do not move (kFixedVelocity): any mechanical step will do
+    s.thermal.couple_every = every;
+    s.thermal.couple_expansion = false;
+    auto e = std::make_unique<Engine>(Comm::world(), s);
+    for (std::size_t k = 0; k < radii.size(); ++k)
+      add_ball(*e, static_cast<GlobalId>(k), Vec3(0, 0, z[k]), radii[k], 300.0 + 10.0 * k);
+    e->walls().push_back(Wall::make("bottom", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()}, 0.0));
+    e->walls().push_back(Wall::make("top", PlaneWall{Vec3(0, 0, z_top), -Vec3::UnitZ(), Vec3::Zero()}, 0.0));
+    e->walls()[0].temperature = 600.0;
+    e->walls()[1].temperature = 300.0;
+    e->initialize();
+    return e;
+  };
+  for (long every : {1L, 4L}) {
+    auto a = make(0);
+    auto b = make(every);
+    for (int k = 0; k < 40; ++k) a->thermal_step(every * 0.05);
+    b->run(40 * every);
+    CHECK(b->thermal_steps() == 40);
+    CHECK(b->thermal_time() == Approx(a->thermal_time()).epsilon(1e-14));
+    for (std::size_t k = 0; k < radii.size(); ++k)
+      CHECK(temp_of(*b, static_cast<GlobalId>(k)) == temp_of(*a, static_cast<GlobalId>(k)));
+    CHECK(b->walls()[0].heat_flow == a->walls()[0].heat_flow);
+    CHECK(temp_of(*b, 0) != 300.0);
+  }
+}
