@@ -544,7 +544,7 @@ void write_file(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, cons
     const std::size_t nw = walls.size();
     std::vector<std::string> name;
     std::vector<std::int32_t> shape;
-    std::vector<double> point, dir, vel, radius, rvel, fric, force, normal, stiff, temp, moved;
+    std::vector<double> point, dir, vel, radius, rvel, fric, force, normal, stiff, temp, heat, moved;
     std::vector<std::int64_t> contacts;
     auto push3 = [](std::vector<double>& v, const Vec3& x) { v.insert(v.end(), {x.x(), x.y(), x.z()}); };
     for (const Wall& wl : walls) {
@@ -562,6 +562,7 @@ void write_file(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, cons
       contacts.push_back(wl.contacts);
       stiff.push_back(wl.stiffness_sum);
       temp.push_back(wl.temperature ? *wl.temperature : std::numeric_limits<double>::quiet_NaN());
+      heat.push_back(wl.heat_flow);
       moved.push_back(wl.moved_since_build);
     }
     w.group("/walls");
@@ -578,6 +579,7 @@ void write_file(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, cons
     w.small("/walls/contacts", 1, nw, contacts.data());
     w.small("/walls/stiffness_sum", 1, nw, stiff.data());
     w.small("/walls/temperature", 1, nw, temp.data());
+    w.small("/walls/heat_flow", 1, nw, heat.data());
     w.small("/walls/moved_since_build", 1, nw, moved.data());
   }
 
@@ -986,7 +988,7 @@ class Reader {
 struct Walls {
   std::vector<std::string> name;
   std::vector<std::int32_t> shape;
-  std::vector<double> point, dir, vel, radius, rvel, fric, force, normal, stiff, temp, moved;
+  std::vector<double> point, dir, vel, radius, rvel, fric, force, normal, stiff, temp, heat, moved;
   std::vector<std::int64_t> contacts;
   std::size_t size() const { return name.size(); }
 };
@@ -1007,6 +1009,7 @@ Walls read_walls(Reader& r) {
   w.contacts = r.all<std::int64_t>("/walls/contacts", 1, n);
   w.stiff = r.all<double>("/walls/stiffness_sum", 1, n);
   w.temp = r.all<double>("/walls/temperature", 1, n);
+  w.heat = r.all<double>("/walls/heat_flow", 1, n);
   w.moved = r.all<double>("/walls/moved_since_build", 1, n);
   return w;
 }
@@ -1327,6 +1330,7 @@ RestoreReport restore_checkpoint(Engine& e, const std::string& path) {
     wl.contacts = static_cast<long>(w.contacts[k]);
     wl.stiffness_sum = w.stiff[k];
     wl.temperature = std::isnan(w.temp[k]) ? std::nullopt : std::optional<double>(w.temp[k]);
+    wl.heat_flow = w.heat[k];
     wl.moved_since_build = w.moved[k];
   }
   e.settings().domain = Box{row3(domain, 0), row3(domain, 1)};

@@ -23,7 +23,7 @@
 //          tensile_strength, cohesion (B), status (B uint8)           (BondState)
 //   /walls/name, shape (0 plane, 1 cylinder), point, direction, velocity, radius,
 //          radial_velocity, fric, force, normal_force, contacts, stiffness_sum,
-//          temperature (NaN = none), moved_since_build       one row per wall, in order
+//          temperature (NaN = none), heat_flow, moved_since_build    one row per wall, in order
 //   /engine/time, dt, step, seed (the counter-based RNG's whole state), counters
 //          (rebuilds, dangerous, repartitions, migrated), domain (2 x 3: lo, hi),
 //          broken_bonds (tension, shear: totals since the start)
