@@ -1,5 +1,7 @@
 #include "scenarios/lab.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "io/log.hpp"
@@ -77,6 +79,22 @@ LabOutcome Lab::bond(const MicroParams& m) {
   e.settings().bond_law.tan_phi = m.bond.tan_phi();
   packed_.load(e);
   e.step();  // rebuild: stiffnesses from the deformability method with the new moduli
+  // The packing's overlaps were made with the genesis stiffness; with other moduli they
+  // would lock in another stress (30x stiffer: 30x the stress). PFC installs bonds at the
+  // material-genesis pressure with the material's own stiffness: servo back to it first.
+  if (setup_.pack.stress > 0.0 && m.emod != setup_.engine.contact.emod) {
+    const ServoParams sp{setup_.pack.stress, setup_.pack.servo_alpha, setup_.pack.servo_vmax};
+    const double tol = setup_.pack.stress_tol * setup_.pack.stress;
+    for (long k = 1; k <= setup_.pack.servo_steps_max; ++k) {
+      e.step();
+      const ContainerState cs = box_->measure(e, 1.0);
+      box_->servo(e, cs, sp, sp);
+      if (k % 50 == 0 && std::abs(cs.sigma_lateral - sp.target) < tol && std::abs(cs.sigma_top - sp.target) < tol &&
+          std::abs(cs.sigma_bottom - sp.target) < tol)
+        break;
+    }
+    box_->stop(e);
+  }
   LabOutcome out;
   out.bonds = e.install_bonds(m.bond);
   e.request_rebuild();
