@@ -101,7 +101,7 @@ def main():
     ap.add_argument("--diameter", type=float, default=None, help="cylinder diameter [m] (height = 2 x); 0.11 = 1M")
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "out", "checkpoint_bench"))
     ap.add_argument("--rockdem", default=os.path.join(ROOT, "build", "rockdem"))
-    ap.add_argument("--keep", action="store_true", help="keep the checkpoint files")
+    ap.add_argument("--keep", action="store_true", help="keep the run folders (checkpoints, packing, snapshot)")
     ap.add_argument("--wait-idle", type=float, default=600, help="wait up to S s for an idle machine before each run")
     ap.add_argument("--idle-threshold", type=float, default=0.1, help="busy CPU fraction that counts as idle")
     a = ap.parse_args()
@@ -157,8 +157,8 @@ def main():
                    run_wall_s=wall, busy_before=busy)
         results["runs"].append(run)
         print(json.dumps(run, indent=1), flush=True)
-        if not a.keep:
-            shutil.rmtree(ck_dir, ignore_errors=True)
+        if not a.keep:  # the checkpoints, the 1M-particle packing and snapshot
+            shutil.rmtree(run_dir, ignore_errors=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     with open(os.path.join(a.out, f"checkpoint_bench_{stamp}.json"), "w") as f:
         json.dump(results, f, indent=1)
