@@ -186,6 +186,17 @@ void extract_history(const ParticleStore& p, const PairList& pairs, const WallPa
   const bool have_pairs = pairs.offset.size() == p.n_owned + 1;
   const bool have_walls = wpairs.offset.size() == p.n_owned + 1;
   const bool have_bonds = have_pairs && pairs.bond.size() == pairs.j.size();
+  // Size the arrays first: growing them by doubling would hold two copies at the peak.
+  std::size_t n_active = 0, n_bonds = 0;
+  if (have_pairs)
+    for (std::size_t k = 0; k < pairs.state.size(); ++k) {
+      n_active += pairs.state[k].active();
+      n_bonds += have_bonds && pairs.bond[k] >= 0;
+    }
+  if (have_walls)
+    for (const ContactState& st : wpairs.state) n_active += st.active();
+  hist.entries.reserve(n_active);
+  hist.bonds.reserve(n_bonds);
   for (std::size_t i = 0; i < p.n_owned; ++i) {
     if (have_pairs)
       for (std::uint32_t k = pairs.offset[i]; k < pairs.offset[i + 1]; ++k)

@@ -67,6 +67,10 @@ void Engine::rebuild() {
   // build, restart) hist_ already holds it.
   if (lists_valid_) extract_history(p_, pairs_, wpairs_, hist_);
   lists_valid_ = false;
+  // The history now holds all the lists must keep; release them so the old lists, the
+  // history and its re-sorted copy are never all in memory at once (the run's peak).
+  pairs_ = PairList{};
+  wpairs_ = WallPairList{};
   p_.clear_ghosts();
   double rmax = 0.0;
   for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);

@@ -104,10 +104,15 @@ long migrate(ParticleStore& p, ContactHistory& hist, const Decomposition& d, con
     }
   }
   HistoryBuilder hb;
-  hb.begin();
-  for (std::size_t i = 0; i < n; ++i)
-    if (!leaving[i]) hb.copy_from(hist, i);
-  if (sent > 0) p.erase_owned(leaving);
+  if (sent == 0) {
+    hb.out = std::move(hist);  // nobody leaves: keep it as is (no copy at the memory peak)
+  } else {
+    hb.begin();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!leaving[i]) hb.copy_from(hist, i);
+    hist = ContactHistory{};  // free it before the arrivals are unpacked
+    p.erase_owned(leaving);
+  }
   if (c.size > 1) {
     const std::vector<double> recv = alltoallv(c, send);
     const std::size_t width = packed_size(persist_field);
@@ -151,6 +156,10 @@ void sort_owned_by_cell(ParticleStore& p, ContactHistory& hist, const Decomposit
   if (hist.offset.size() == n + 1) {
     HistoryBuilder hb;
     hb.begin();
+    hb.out.offset.reserve(n + 1);
+    hb.out.bond_offset.reserve(n + 1);
+    hb.out.entries.reserve(hist.entries.size());
+    hb.out.bonds.reserve(hist.bonds.size());
     for (std::size_t k = 0; k < n; ++k) hb.copy_from(hist, order[k]);
     hist = std::move(hb.out);
   }

@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 2 bad input (configuration, usage, or an unusable checkpoint),
 // 1 runtime failure, 75 stopped by SIGTERM/SIGINT or the wall-time budget after writing a
 // checkpoint (continue with --restart latest).
+#include <malloc.h>
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
@@ -85,6 +86,11 @@ int info_command(const Comm& comm, const std::string& path, bool verify) {
 }
 
 int main(int argc, char** argv) {
+  // Large arrays (lists, history, halo buffers) are rebuilt on every neighbour build. With
+  // glibc's adaptive mmap threshold the freed blocks stay in the heap and fragment it, so
+  // the resident size grew by ~30 % per rebuild; a fixed threshold keeps every large block
+  // in its own mapping, returned to the system when freed.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   MPI_Init(&argc, &argv);
   const Comm comm = Comm::world();
   log::set_rank(comm.rank);
