@@ -32,6 +32,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 ROCKDEM = ROOT / "build" / "rockdem"
+ROCKDEM_RUN = ROCKDEM  # replaced by a snapshot copy in main(): the build folder may be rebuilt meanwhile
 PACK_TOML = HERE / "w1_pack.toml"
 BENCH_TOML = HERE / "w1_bench.toml"
 LAMMPS_IN = HERE / "w1_lammps.in"
@@ -136,7 +137,7 @@ def make_packing(cache, side, porosity, pack_ranks, timeout):
         log(f"packing: cached {d} ({info['particles']} spheres)")
         return d, info
     d.mkdir(parents=True, exist_ok=True)
-    cmd = mpiexec(pack_ranks) + [ROCKDEM, "run", PACK_TOML, "--set", f"specimen.size=[{side},{side},{side}]",
+    cmd = mpiexec(pack_ranks) + [ROCKDEM_RUN, "run", PACK_TOML, "--set", f"specimen.size=[{side},{side},{side}]",
                                  "--set", f"pack.porosity={porosity}", "-o", d]
     log(f"packing: making {d} on {pack_ranks} ranks (side {side * 1e3:.3f} mm, porosity target {porosity}) ...")
     rc, out, wall, _ = run_cmd([str(c) for c in cmd], ROOT, timeout, d / "pack.log")
@@ -176,7 +177,7 @@ def make_tiny(cache):
 
 def build_cmd(code, ranks, pack_dir, side, steps, outdir):
     if code == "rockdem":
-        return [ROCKDEM, "run", BENCH_TOML, "--set", f"bench.packing={pack_dir / 'packing.txt'}",
+        return [ROCKDEM_RUN, "run", BENCH_TOML, "--set", f"bench.packing={pack_dir / 'packing.txt'}",
                 "--set", f"specimen.size=[{side},{side},{side}]", "--set", f"bench.steps={steps}", "-o", outdir]
     exe, script = (LMP, LAMMPS_IN) if code == "LAMMPS" else (LIGGGHTS, LIGGGHTS_IN)
     return [exe, "-in", script, "-var", "data", pack_dir / "packing.lammps", "-var", "steps", str(steps),
@@ -252,7 +253,7 @@ def med(xs):
     return statistics.median(xs) if xs else None
 
 
-def summarize(results, baselines, n, codes, ranks_list):
+def summarize(results, baselines, n, codes, ranks_list, quiet):
     rows = []
     for code in codes:
         for r in ranks_list:
@@ -275,6 +276,9 @@ def summarize(results, baselines, n, codes, ranks_list):
                 row["atoms_end"] = sorted({x.get("atoms_end") for x in rs})
                 row["v_rms"] = med([x.get("v_rms") for x in rs])
                 row["foreign_cpu_share"] = med([x.get("foreign_cpu_share") for x in rs])
+                # The runs other processes left (nearly) alone.
+                qs = [x["rate"] for x in rs if x.get("foreign_cpu_share", 1.0) <= quiet]
+                row["quiet_runs"], row["quiet_median"] = len(qs), med(qs)
             rows.append(row)
     by = {(x["code"], x["ranks"]): x for x in rows}
     ratios = []
@@ -284,58 +288,93 @@ def summarize(results, baselines, n, codes, ranks_list):
             if peer == "rockdem":
                 continue
             pm = by.get((peer, r), {}).get("median")
+            qd, qp = by.get(("rockdem", r), {}).get("quiet_median"), by.get((peer, r), {}).get("quiet_median")
             if rd and pm:
-                ratios.append({"ranks": r, "vs": peer, "ratio": rd / pm})
+                ratios.append({"ranks": r, "vs": peer, "ratio": rd / pm, "quiet_ratio": qd / qp if qd and qp else None})
     eff = []
     for code in codes:
         one = by.get((code, 1), {}).get("median")
         for r in ranks_list:
             m = by.get((code, r), {}).get("median")
+            q1, qm = by.get((code, 1), {}).get("quiet_median"), by.get((code, r), {}).get("quiet_median")
             if r > 1 and one and m:
-                eff.append({"code": code, "ranks": r, "efficiency": m / (r * one)})
+                eff.append({"code": code, "ranks": r, "efficiency": m / (r * one),
+                            "quiet_efficiency": qm / (r * q1) if q1 and qm else None})
     return rows, ratios, eff
+
+
+def analyse(results, baselines, discarded, n, codes, ranks_list, quiet, elapsed):
+    rows, ratios, eff = summarize(results, baselines, n, codes, ranks_list, quiet)
+    notes = []
+    for x in rows:
+        if x["runs"] and x["atoms_end"] != [n]:
+            notes.append(f"{x['code']} {x['ranks']} ranks: atoms at the end {x['atoms_end']} != {n} (lost atoms)")
+        if x["runs"] and any(d for d in x.get("dangerous", [])):
+            notes.append(f"{x['code']} {x['ranks']} ranks: dangerous neighbour builds {x['dangerous']}")
+        if x["failed"]:
+            notes.append(f"{x['code']} {x['ranks']} ranks: {x['failed']} failed run(s)")
+    rn = {x["ranks"]: x.get("neighs") for x in rows if x["code"] == "rockdem" and x["runs"]}
+    for x in rows:
+        if x["code"] != "rockdem" and x["runs"] and rn.get(x["ranks"]) and x.get("neighs"):
+            d = x["neighs"] / rn[x["ranks"]] - 1
+            if abs(d) > 0.02:
+                notes.append(f"{x['code']} {x['ranks']} ranks: neighbour count {x['neighs']:.0f} differs from "
+                             f"rockdem's {rn[x['ranks']]:.0f} by {100 * d:+.1f} %")
+    if discarded:
+        notes.append(f"{len(discarded)} run(s) disturbed by other processes (> {100 * quiet:.0f} % of the "
+                     f"machine) were run again; the least disturbed attempt counts")
+    notes.append(f"wall time of the whole comparison {elapsed / 60:.1f} min")
+
+    return rows, ratios, eff, notes
 
 
 def fmt(x, spec):
     return "n/a" if x is None else format(x, spec)
 
 
-def markdown(meta, rows, ratios, eff, notes):
+def markdown(meta, rows, ratios, eff, notes, quiet):
     L = []
     L.append(f"# W1 granular benchmark, {meta['date']}\n")
     L.append(f"{meta['particles']:,} spheres ({meta['packing']}), {meta['steps']} steps, {meta['repeats']} interleaved "
              f"repeats, median of the stepping-loop rate. Machine: {meta['machine']['cpu']}, "
              f"{meta['machine']['cores']} cores. Command: `{meta['command']}`\n")
-    L.append("| code | ranks | median M p-steps/s | per core | min | max | B/particle | rebuilds | neighbours | other load |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|")
+    q = f"{100 * quiet:.0f}"
+    L.append(f"| code | ranks | median M p-steps/s | per core | min | max | quiet median (runs) | B/particle | "
+             f"rebuilds | neighbours | other load |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for x in rows:
         if not x["runs"]:
-            L.append(f"| {x['code']} | {x['ranks']} | failed ({x['failed']} runs) | | | | | | | |")
+            L.append(f"| {x['code']} | {x['ranks']} | failed ({x['failed']} runs) | | | | | | | | |")
             continue
         bp = fmt(x["bytes_per_particle"], ".0f")
         if x.get("internal_bytes_per_particle") is not None:
             bp += f" ({x['internal_bytes_per_particle']:.0f} own)"
         L.append(f"| {x['code']} | {x['ranks']} | {x['median'] / 1e6:.2f} | {x['per_core'] / 1e6:.2f} | "
-                 f"{x['min'] / 1e6:.2f} | {x['max'] / 1e6:.2f} | {bp} | "
+                 f"{x['min'] / 1e6:.2f} | {x['max'] / 1e6:.2f} | "
+                 f"{fmt(x['quiet_median'] / 1e6 if x.get('quiet_median') else None, '.2f')} ({x.get('quiet_runs', 0)}) | {bp} | "
                  f"{','.join(str(v) for v in x['rebuilds'])} | {fmt(x['neighs'], '.0f')} | "
-                 f"{fmt(100 * x['foreign_cpu_share'] if x['foreign_cpu_share'] is not None else None, '.0f')} % |")
+                 f"{fmt(100 * x['foreign_cpu_share'] if x['foreign_cpu_share'] is not None else None, '.0f')}"
+                 f"{' %' if x['foreign_cpu_share'] is not None else ''} |")
     L.append("")
     if ratios:
-        L.append("| ranks | rockdem / peer | ratio of medians |")
-        L.append("|---|---|---|")
+        L.append("| ranks | rockdem / peer | ratio of medians | ratio of quiet medians |")
+        L.append("|---|---|---|---|")
         for x in ratios:
-            L.append(f"| {x['ranks']} | rockdem / {x['vs']} | {x['ratio']:.2f} |")
+            L.append(f"| {x['ranks']} | rockdem / {x['vs']} | {x['ratio']:.2f} | {fmt(x.get('quiet_ratio'), '.2f')} |")
         L.append("")
     if eff:
-        L.append("| code | ranks | parallel efficiency (median(P) / (P median(1))) |")
-        L.append("|---|---|---|")
+        L.append("| code | ranks | parallel efficiency median(P) / (P median(1)) | same from quiet medians |")
+        L.append("|---|---|---|---|")
         for x in eff:
-            L.append(f"| {x['code']} | {x['ranks']} | {100 * x['efficiency']:.0f} % |")
+            qe = x.get("quiet_efficiency")
+            L.append(f"| {x['code']} | {x['ranks']} | {100 * x['efficiency']:.0f} % | "
+                     f"{fmt(100 * qe if qe else None, '.0f')}{' %' if qe else ''} |")
         L.append("")
     L.append("B/particle: sum over ranks of the peak RSS (GNU time %M) minus the same code's 1-step run on a "
              "64-sphere input at the same rank count, divided by the particle count; 'own' is rockdem's "
              "bench.json figure (VmHWM growth inside the process). 'other load': median share of the "
-             "machine's CPU used by other processes during the runs.\n")
+             "machine's CPU used by other processes during the runs; 'quiet': only the runs in which other "
+             f"processes used at most {q} % of the machine.\n")
     for n_ in notes:
         L.append(f"- {n_}")
     return "\n".join(L) + "\n"
@@ -372,8 +411,24 @@ def machine_info():
     dirty = first_line(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"])
     return {"cpu": cpu, "cores": os.cpu_count(), "mem_GiB": mem, "kernel": platform.release(),
             "lammps": first_line([LMP, "-h"], "Simulator"), "liggghts": first_line([LIGGGHTS, "-h"], "LIGGGHTS"),
-            "mpi": first_line(["mpiexec", "--version"]), "rockdem": first_line([str(ROCKDEM), "--version"]),
+            "mpi": first_line(["mpiexec", "--version"]), "rockdem": first_line([str(ROCKDEM_RUN), "--version"]),
             "git_head": git, "git_dirty": dirty is not None}
+
+
+def report(path, quiet, res_dir, no_write):
+    j = json.loads(path.read_text())
+    m = j["meta"]
+    rows, ratios, eff, notes = analyse(j["runs"], j["baselines"], j.get("discarded_runs", []), m["particles"],
+                                       m["codes"], m["ranks"], quiet, m["elapsed_s"])
+    m["quiet_threshold"] = quiet
+    md = markdown(m, rows, ratios, eff, notes, quiet)
+    print(md)
+    if not no_write:
+        j.update(meta=m, summary=rows, ratios=ratios, efficiency=eff, notes=notes)
+        path.write_text(json.dumps(j, indent=1) + "\n")
+        (res_dir / "w1_latest.md").write_text(md)
+        log(f"rewrote {path} and {res_dir / 'w1_latest.md'}")
+    return 0
 
 
 def main():
@@ -394,7 +449,11 @@ def main():
     ap.add_argument("--max-other-load", type=float, default=0.25,
                     help="rerun a run whose other-process CPU share exceeded this (0.25) ...")
     ap.add_argument("--retries", type=int, default=1, help="... at most this many times (1); the least disturbed counts")
+    ap.add_argument("--report", metavar="JSON", help="only re-analyse a results file (with --max-other-load as the "
+                    "quiet threshold), rewrite its summary and w1_latest.md")
     a = ap.parse_args()
+    if a.report:
+        return report(Path(a.report), a.max_other_load, Path(a.results), a.no_write)
 
     if not ROCKDEM.exists():
         sys.exit(f"{ROCKDEM} not found: build it first (cd build && cmake .. && make -j2 rockdem)")
@@ -406,9 +465,20 @@ def main():
             log(f"warning: {exe} not found, skipping {c}")
             codes.remove(c)
     ranks_list = [int(x) for x in a.ranks.split(",") if x.strip()]
-    side, porosity = SIZES["small" if a.small else "default"]
+    global ROCKDEM_RUN
     cache = Path(a.cache).resolve()
     cache.mkdir(parents=True, exist_ok=True)
+    # Time one binary throughout: others may rebuild build/rockdem while this runs.
+    sha = hashlib.sha1(ROCKDEM.read_bytes()).hexdigest()
+    ROCKDEM_RUN = cache / f"rockdem-{sha[:12]}"
+    if not ROCKDEM_RUN.exists():
+        shutil.copy2(ROCKDEM, ROCKDEM_RUN)
+    built = time.ctime(ROCKDEM.stat().st_mtime)
+    if subprocess.run([str(ROCKDEM_RUN), "--version"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
+        ROCKDEM_RUN.unlink()
+        sys.exit(f"{ROCKDEM} does not run (being rebuilt?): try again")
+    log(f"rockdem: {ROCKDEM} (sha1 {sha[:12]}, built {built}), run as {ROCKDEM_RUN}")
+    side, porosity = SIZES["small" if a.small else "default"]
     ncpu = os.cpu_count() or 1
 
     pack_dir, pinfo = make_packing(cache, side, porosity, a.pack_ranks, a.timeout)
@@ -432,7 +502,8 @@ def main():
                     res = one_run(code, r, pack_dir, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu)
                     res["rep"], res["pre_busy"], res["attempt"] = rep, pre, attempt
                     attempts.append(res)
-                    if not res["ok"] or res.get("foreign_cpu_share", 0.0) <= a.max_other_load:
+                    if (not res["ok"] or res.get("foreign_cpu_share", 0.0) <= a.max_other_load
+                            or attempt == max(0, a.retries)):
                         break
                     log(f"    {code} {r} rank(s) rep {rep}: other processes took "
                         f"{100 * res['foreign_cpu_share']:.0f} % of the machine, running it again")
@@ -460,33 +531,17 @@ def main():
                 baselines.append(b)
     elapsed = time.time() - t_start
 
-    rows, ratios, eff = summarize(results, baselines, n, codes, ranks_list)
-    notes = []
-    for x in rows:
-        if x["runs"] and x["atoms_end"] != [n]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: atoms at the end {x['atoms_end']} != {n} (lost atoms)")
-        if x["runs"] and any(d for d in x.get("dangerous", [])):
-            notes.append(f"{x['code']} {x['ranks']} ranks: dangerous neighbour builds {x['dangerous']}")
-        if x["failed"]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: {x['failed']} failed run(s)")
-    rn = {x["ranks"]: x.get("neighs") for x in rows if x["code"] == "rockdem" and x["runs"]}
-    for x in rows:
-        if x["code"] != "rockdem" and x["runs"] and rn.get(x["ranks"]) and x.get("neighs"):
-            d = x["neighs"] / rn[x["ranks"]] - 1
-            if abs(d) > 0.02:
-                notes.append(f"{x['code']} {x['ranks']} ranks: neighbour count {x['neighs']:.0f} differs from "
-                             f"rockdem's {rn[x['ranks']]:.0f} by {100 * d:+.1f} %")
-    if discarded:
-        notes.append(f"{len(discarded)} run(s) disturbed by other processes (> {100 * a.max_other_load:.0f} % of the "
-                     f"machine) were run again; the least disturbed attempt counts")
-    notes.append(f"wall time of the whole comparison {elapsed / 60:.1f} min")
+    rows, ratios, eff, notes = analyse(results, baselines, discarded, n, codes, ranks_list, a.max_other_load,
+                                       elapsed)
 
     now = datetime.datetime.now()
     meta = {"date": now.strftime("%Y-%m-%d %H:%M"), "particles": n, "steps": a.steps, "repeats": a.repeats,
             "ranks": ranks_list, "codes": codes, "packing": f"{side * 1e3:.3f} mm cube, {pack_dir.name}",
             "packing_info": pinfo, "command": "python3 benchmarks/run_w1.py " + " ".join(sys.argv[1:]),
-            "machine": machine_info(), "elapsed_s": round(elapsed, 1)}
-    md = markdown(meta, rows, ratios, eff, notes)
+            "machine": machine_info(), "rockdem_sha1": sha, "rockdem_built": built,
+            "elapsed_s": round(elapsed, 1)}
+    meta["quiet_threshold"] = a.max_other_load
+    md = markdown(meta, rows, ratios, eff, notes, a.max_other_load)
     print()
     print(md)
     if not a.no_write:
