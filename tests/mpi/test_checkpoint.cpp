@@ -5,6 +5,8 @@
 // Contacts, bonds, walls (moving, servo-like) and per-particle temperatures are in the state.
 // Collective calls come before any REQUIRE so a failing rank cannot strand the others.
 #include <catch2/catch.hpp>
+
+#include "sub_comm.hpp"
 #include <hdf5.h>
 #include <mpi.h>
 #include <unistd.h>
@@ -32,25 +34,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Communicator of the first `k` world ranks (others get MPI_COMM_NULL inside `active`).
-struct SubComm {
-  Comm comm;
-  bool active = false;
-  explicit SubComm(int k) {
-    const Comm w = Comm::world();
-    MPI_Comm c;
-    MPI_Comm_split(w.comm, w.rank < k ? 0 : MPI_UNDEFINED, w.rank, &c);
-    active = c != MPI_COMM_NULL;
-    if (active) {
-      comm.comm = c;
-      MPI_Comm_rank(c, &comm.rank);
-      MPI_Comm_size(c, &comm.size);
-    }
-  }
-  ~SubComm() {
-    if (active) MPI_Comm_free(&comm.comm);
-  }
-};
+using rockdem_test::SubComm;
 
 // A folder unique to this test run (rank 0's pid, so every rank agrees), removed at the end.
 struct TempDir {

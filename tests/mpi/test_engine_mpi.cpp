@@ -3,6 +3,8 @@
 // splitting MPI_COMM_WORLD: the first k ranks form a communicator of size k.
 #include <catch2/catch.hpp>
 
+#include "sub_comm.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -16,25 +18,7 @@ using namespace rockdem;
 
 namespace {
 
-// Communicator of the first `k` world ranks (others get MPI_COMM_NULL inside `active`).
-struct SubComm {
-  Comm comm;
-  bool active = false;
-  explicit SubComm(int k) {
-    const Comm w = Comm::world();
-    MPI_Comm c;
-    MPI_Comm_split(w.comm, w.rank < k ? 0 : MPI_UNDEFINED, w.rank, &c);
-    active = c != MPI_COMM_NULL;
-    if (active) {
-      comm.comm = c;
-      MPI_Comm_rank(c, &comm.rank);
-      MPI_Comm_size(c, &comm.size);
-    }
-  }
-  ~SubComm() {
-    if (active) MPI_Comm_free(&comm.comm);
-  }
-};
+using rockdem_test::SubComm;
 
 // Every owned gid of every rank, gathered on all ranks and sorted.
 std::vector<long> all_gids(const Comm& c, const ParticleStore& p) {

@@ -8,6 +8,8 @@
 // test_bond_ranks.cpp).
 #include <catch2/catch.hpp>
 
+#include "sub_comm.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -21,26 +23,7 @@ using namespace rockdem;
 
 namespace {
 
-struct SubComm {
-  Comm comm;
-  bool active = false;
-  explicit SubComm(int k) {
-    const Comm w = Comm::world();
-    MPI_Comm c;
-    MPI_Comm_split(w.comm, w.rank < k ? 0 : MPI_UNDEFINED, w.rank, &c);
-    active = c != MPI_COMM_NULL;
-    if (active) {
-      comm.comm = c;
-      MPI_Comm_rank(c, &comm.rank);
-      MPI_Comm_size(c, &comm.size);
-    }
-  }
-  ~SubComm() {
-    if (active) MPI_Comm_free(&comm.comm);
-  }
-  SubComm(const SubComm&) = delete;
-  SubComm& operator=(const SubComm&) = delete;
-};
+using rockdem_test::SubComm;
 
 constexpr int kNSide = 10;
 constexpr double kSpacing = 1.3e-3;
