@@ -9,6 +9,9 @@ half to 300 K, and times, interleaved, at each rank count:
                step (thermal.couple_every = 1; the temperatures ride on the step's halo
                update and the heat on its force reverse, so there is no extra message)
   LIGGGHTS W1  benchmarks/w1_liggghts.in
+  rockdem  W3p W3 in blocks of 100 steps alternately without and with conduction, in one
+               process (bench.paired): the cost of conduction on the same state under the same
+               machine load, robust to other processes on a shared machine
   LIGGGHTS W3  benchmarks/w3_liggghts.in (fix heat/gran/conduction, overlap contact area)
 It reports the median particle-steps/s of the stepping loop, the cost of conduction relative
 to mechanics alone, t(W3)/t(W1) - 1 per code (benchmarks.md: LIGGGHTS ~1.4x; rockdem's aim
@@ -41,7 +44,7 @@ sys.path.insert(0, str(HERE))
 import run_w1 as w1  # noqa: E402  (the W1 driver: packing cache, timing wrappers, machine info)
 
 W3_LIGGGHTS_IN = HERE / "w3_liggghts.in"
-CASES = (("rockdem", "W1"), ("rockdem", "W3"), ("LIGGGHTS", "W1"), ("LIGGGHTS", "W3"))
+CASES = (("rockdem", "W1"), ("rockdem", "W3"), ("rockdem", "W3p"), ("LIGGGHTS", "W1"), ("LIGGGHTS", "W3"))
 FLOAT = w1.FLOAT
 
 
@@ -49,8 +52,10 @@ def build_cmd(code, wl, pack_dir, side, steps, outdir, rockdem):
     if code == "rockdem":
         cmd = [rockdem, "run", w1.BENCH_TOML, "--set", f"bench.packing={pack_dir / 'packing.txt'}",
                "--set", f"specimen.size=[{side},{side},{side}]", "--set", f"bench.steps={steps}", "-o", outdir]
-        if wl == "W3":
+        if wl in ("W3", "W3p"):
             cmd += ["--set", "bench.conduction=true"]
+        if wl == "W3p":
+            cmd += ["--set", "bench.paired=true"]
         return cmd
     script = w1.LIGGGHTS_IN if wl == "W1" else W3_LIGGGHTS_IN
     cmd = [w1.LIGGGHTS, "-in", script, "-var", "data", pack_dir / "packing.lammps", "-var", "steps", str(steps),
@@ -77,6 +82,11 @@ def parse(code, wl, out, outdir, n, steps):
         if m:
             r["thermal_steps"], r["T_mean_end"], r["heat_J"], r["pipes"] = (int(m.group(1)), float(m.group(2)),
                                                                            float(m.group(3)), int(m.group(4)))
+        m = re.search(rf"W3 paired: mechanics alone ({FLOAT}) s/step, with conduction ({FLOAT}) s/step.*"
+                      rf"conduction costs ({FLOAT}) %", out)
+        if m:
+            r["paired_off_s"], r["paired_on_s"], r["paired_cost"] = (float(m.group(1)), float(m.group(2)),
+                                                                     float(m.group(3)) / 100.0)
         return r
     loops = re.findall(rf"Loop time of ({FLOAT}) on (\d+) procs for (\d+) steps with (\d+) atoms", out)
     timed = [x for x in loops if int(x[2]) == steps]
@@ -107,6 +117,7 @@ def one_run(code, wl, ranks, pack_dir, side, n, steps, runs_dir, tag, timeout, n
     if tf:
         own = sum(t["user"] + t["sys"] for t in tf)
         res["rss_kb"] = [t["rss_kb"] for t in tf]
+        res["cpu_s"] = round(own, 3)  # user + sys over the ranks (less sensitive to time-slicing)
         res["foreign_cpu_share"] = round(max(0.0, busy - own) / (wall * ncpu), 3)
     parsed = parse(code, wl, out, outdir, n, steps)
     if rc != 0 or parsed is None:
@@ -122,7 +133,7 @@ def med(xs):
     return statistics.median(xs) if xs else None
 
 
-def summarize(results, ranks_list):
+def summarize(results, ranks_list, quiet=0.25):
     rows = []
     for code, wl in CASES:
         for r in ranks_list:
@@ -136,20 +147,31 @@ def summarize(results, ranks_list):
                 row["T_mean_end"] = med([x.get("T_mean_end") for x in rs])
                 row["T_mean_start"] = med([x.get("T_mean_start") for x in rs])
                 row["foreign_cpu_share"] = med([x.get("foreign_cpu_share") for x in rs])
+                qs = [x for x in rs if x.get("foreign_cpu_share", 1.0) <= quiet]
+                row["quiet_runs"] = len(qs)
+                row["quiet_median"] = med([x["rate"] for x in qs])
+                row["quiet_seconds"] = med([x["seconds"] for x in qs])
+                row["cpu_s"] = med([x.get("cpu_s") for x in rs])
+                row["paired_cost"] = med([x.get("paired_cost") for x in rs])
             rows.append(row)
     by = {(x["code"], x["workload"], x["ranks"]): x for x in rows}
     costs = []
     for code in ("rockdem", "LIGGGHTS"):
         for r in ranks_list:
             a, b = by.get((code, "W1", r), {}), by.get((code, "W3", r), {})
+            pc = by.get((code, "W3p", r), {}).get("paired_cost")
             if a.get("seconds") and b.get("seconds"):
-                costs.append({"code": code, "ranks": r, "conduction_cost": b["seconds"] / a["seconds"] - 1.0})
+                q = (b["quiet_seconds"] / a["quiet_seconds"] - 1.0) if a.get("quiet_seconds") and b.get("quiet_seconds") else None
+                cpu = (b["cpu_s"] / a["cpu_s"] - 1.0) if a.get("cpu_s") and b.get("cpu_s") else None
+                costs.append({"code": code, "ranks": r, "conduction_cost": b["seconds"] / a["seconds"] - 1.0,
+                              "quiet_conduction_cost": q, "cpu_conduction_cost": cpu, "paired_cost": pc})
     ratios = []
     for wl in ("W1", "W3"):
         for r in ranks_list:
             a, b = by.get(("rockdem", wl, r), {}), by.get(("LIGGGHTS", wl, r), {})
             if a.get("median") and b.get("median"):
-                ratios.append({"workload": wl, "ranks": r, "ratio": a["median"] / b["median"]})
+                q = a["quiet_median"] / b["quiet_median"] if a.get("quiet_median") and b.get("quiet_median") else None
+                ratios.append({"workload": wl, "ranks": r, "ratio": a["median"] / b["median"], "quiet_ratio": q})
     return rows, costs, ratios
 
 
@@ -159,29 +181,35 @@ def markdown(meta, rows, costs, ratios):
          f"{meta['particles']:,} spheres ({meta['packing']}), bottom half 600 K, top half 300 K, {meta['steps']} steps, "
          f"{meta['repeats']} interleaved repeats, median of the stepping-loop rate. Machine: {meta['machine']['cpu']}, "
          f"{meta['machine']['cores']} cores. Command: `{meta['command']}`\n",
-         "| code | workload | ranks | median M p-steps/s | per core | Heat phase % | mean T at the end (K) | other load |",
-         "|---|---|---|---|---|---|---|---|"]
+         "| code | workload | ranks | median M p-steps/s | per core | quiet median (runs) | Heat phase % | "
+         "mean T at the end (K) | other load |",
+         "|---|---|---|---|---|---|---|---|---|"]
     for x in rows:
         if not x["runs"]:
-            L.append(f"| {x['code']} | {x['workload']} | {x['ranks']} | failed | | | | |")
+            L.append(f"| {x['code']} | {x['workload']} | {x['ranks']} | failed | | | | | |")
             continue
+        qm = x.get("quiet_median")
         L.append(f"| {x['code']} | {x['workload']} | {x['ranks']} | {x['median'] / 1e6:.3f} | {x['per_core'] / 1e6:.3f} | "
-                 f"{f(x.get('heat_pct'), '.1f')} | {f(x.get('T_mean_end'), '.6f')} | "
+                 f"{f(qm / 1e6 if qm else None, '.3f')} ({x.get('quiet_runs', 0)}) | {f(x.get('heat_pct'), '.1f')} | {f(x.get('T_mean_end'), '.6f')} | "
                  f"{f(100 * x['foreign_cpu_share'] if x.get('foreign_cpu_share') is not None else None, '.0f')} % |")
     L.append("")
     if costs:
-        L.append("| code | ranks | cost of conduction t(W3)/t(W1) - 1 |")
-        L.append("|---|---|---|")
+        L.append("| code | ranks | cost of conduction t(W3)/t(W1) - 1 | same from quiet runs | same from CPU time | "
+                 "paired in one process (W3p) |")
+        L.append("|---|---|---|---|---|---|")
+        pct = lambda v: f(100 * v if v is not None else None, "+.1f") + " %"  # noqa: E731
         for c in costs:
-            L.append(f"| {c['code']} | {c['ranks']} | {100 * c['conduction_cost']:+.1f} % |")
+            L.append(f"| {c['code']} | {c['ranks']} | {pct(c['conduction_cost'])} | {pct(c.get('quiet_conduction_cost'))} | "
+                     f"{pct(c.get('cpu_conduction_cost'))} | {pct(c.get('paired_cost'))} |")
         L.append("")
     if ratios:
-        L.append("| workload | ranks | rockdem / LIGGGHTS |")
-        L.append("|---|---|---|")
+        L.append("| workload | ranks | rockdem / LIGGGHTS | from quiet runs |")
+        L.append("|---|---|---|---|")
         for x in ratios:
-            L.append(f"| {x['workload']} | {x['ranks']} | {x['ratio']:.2f} |")
+            L.append(f"| {x['workload']} | {x['ranks']} | {x['ratio']:.2f} | {f(x.get('quiet_ratio'), '.2f')} |")
         L.append("")
-    L.append("Heat phase %: rockdem's own timing table (pipe powers and temperature update; the heat's reverse "
+    L.append("Quiet: only the runs in which other processes used at most 25 % of the machine. "
+             "Heat phase %: rockdem's own timing table (pipe powers and temperature update; the heat's reverse "
              "sum rides on the force reverse, counted under Comm). Mean T: the heat content is conserved by both "
              "codes (walls adiabatic), the start being 450 K for an even split. The conductance laws differ (PFC "
              "pipe against LIGGGHTS's overlap-area law): same work per contact, not the same temperatures.\n")
@@ -203,7 +231,18 @@ def main():
     ap.add_argument("--timeout", type=float, default=900)
     ap.add_argument("--wait-idle", type=float, default=30)
     ap.add_argument("--idle-threshold", type=float, default=0.15)
+    ap.add_argument("--report", metavar="JSON", help="only re-analyse a results file and rewrite w3_latest.md")
     a = ap.parse_args()
+    if a.report:
+        j = json.loads(Path(a.report).read_text())
+        rows, costs, ratios = summarize(j["runs"], j["meta"]["ranks"])
+        md = markdown(j["meta"], rows, costs, ratios)
+        print(md)
+        if not a.no_write:
+            j.update(summary=rows, conduction_cost=costs, ratios=ratios)
+            Path(a.report).write_text(json.dumps(j, indent=1) + "\n")
+            (Path(a.results) / "w3_latest.md").write_text(md)
+        return 0
     if not w1.ROCKDEM.exists():
         sys.exit(f"{w1.ROCKDEM} not found: build it first")
     cache = Path(a.cache).resolve()

@@ -29,7 +29,9 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       const double dist = std::sqrt(dist2);
       const Vec3 n = d * (1.0 / dist);
       if (pipe_inv_eta > 0.0) {
-        const double q = (p.temp[i] - p.temp[j]) * (pipe_inv_eta / dist);  // i -> j [W]
+        // G = 1/(eta d) from the reciprocal of d already taken for n (the same expression as
+        // core/thermal.cpp, so both give the same bits).
+        const double q = (p.temp[i] - p.temp[j]) * (pipe_inv_eta * (1.0 / dist));  // i -> j [W]
         p.heat[i] -= q;
         p.heat[j] += q;
       }

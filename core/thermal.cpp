@@ -25,7 +25,7 @@ ThermalTally for_each_pipe(const ParticleStore& p, const PairList& pl, const Wal
       const double dist2 = (p.x[j] - xi).squaredNorm();
       const double rsum = ri + p.r[j];
       if (!pipe_active(dist2, rsum, bonds && pl.bond[k] >= 0)) continue;
-      f(i, j, inv_eta / std::sqrt(dist2));  // G = 1 / (eta L), L = centre distance
+      f(i, j, inv_eta * (1.0 / std::sqrt(dist2)));  // G = 1 / (eta L), L = centre distance
       ++tally.pipes;
     }
   }

@@ -5,6 +5,9 @@
 // peak memory, for benchmarks/run_w1.py to compare with LAMMPS and LIGGGHTS.
 // bench.conduction = true makes it W3 (benchmarks/run_w3.py): W1 plus pipe conduction in
 // every step (thermal.couple_every = 1, no expansion), bottom half at 600 K, top half 300 K.
+// bench.paired = true (with conduction) alternates blocks of bench.block steps without and
+// with conduction in one process and reports both times per step: the cost of conduction
+// measured on the same state and under the same machine load.
 #include <chrono>
 #include <fstream>
 #include <string>
@@ -53,6 +56,8 @@ int run_granular_bench(RunContext& ctx) {
   es.dt = cfg.get_double("engine.dt", 1.0e-7, Range::positive());
   es.skin = cfg.get_double("engine.skin", 1.0e-4, Range::positive());
   const bool conduction = cfg.get_bool("bench.conduction", false);
+  const bool paired = conduction && cfg.get_bool("bench.paired", false);
+  const long block = paired ? cfg.get_int("bench.block", 100, {1.0, std::nullopt}) : 0;
   if (conduction) {
     es.thermal.resistance = cfg.get_double("thermal.resistance", es.thermal.resistance, Range::positive());
     es.thermal.specific_heat = cfg.get_double("thermal.specific_heat", es.thermal.specific_heat, Range::positive());
@@ -76,7 +81,21 @@ int run_granular_bench(RunContext& ctx) {
   e.timers().reset();
   ctx.comm.barrier();
   const auto t0 = std::chrono::steady_clock::now();
-  e.run(steps);
+  double t_blocks[2] = {0.0, 0.0};  // paired: without, with conduction
+  long n_blocks[2] = {0, 0};
+  if (paired) {
+    for (long k = 0; k < steps; k += block) {
+      const int on = static_cast<int>((k / block) % 2);
+      e.settings().thermal.couple_every = on;
+      const auto b0 = std::chrono::steady_clock::now();
+      e.run(std::min(block, steps - k));
+      ctx.comm.barrier();
+      t_blocks[on] += std::chrono::duration<double>(std::chrono::steady_clock::now() - b0).count();
+      n_blocks[on] += std::min(block, steps - k);
+    }
+  } else {
+    e.run(steps);
+  }
   ctx.comm.barrier();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string table = timing_report(e, secs, steps);
@@ -99,6 +118,11 @@ int run_granular_bench(RunContext& ctx) {
   const ThermalStats ts = e.thermal_stats();  // collective
   if (ctx.comm.root()) {
     log::info("{}", table);
+    if (paired && n_blocks[0] > 0 && n_blocks[1] > 0) {
+      const double off = t_blocks[0] / n_blocks[0], on = t_blocks[1] / n_blocks[1];
+      log::info("W3 paired: mechanics alone {:.6g} s/step, with conduction {:.6g} s/step ({} + {} steps in blocks of "
+                "{}): conduction costs {:+.2f} %", off, on, n_blocks[0], n_blocks[1], block, 100.0 * (on / off - 1.0));
+    }
     if (conduction)
       log::info("W3 heat: {} thermal steps, T mean {:.12g} K, min {:.6g} K, max {:.6g} K, heat content {:.12g} J, "
                 "{} pipes", e.thermal_steps(), ts.t_mean, ts.t_min, ts.t_max, ts.heat_content, ts.pipes);

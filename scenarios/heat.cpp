@@ -11,6 +11,7 @@
 // UCS and triaxial tests at test.confinements while hot, giving the study's Tables 3
 // (friction angle) and 4 (UCS) beside the lab values and the study's own PFC3D values.
 #include <cmath>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -171,6 +172,10 @@ int run_heat(RunContext& ctx) {
     write_text_atomic(ctx.out / "summary.json", js);
     log::info("{}", table);
     write_text_atomic(ctx.out / "timing.txt", table);
+    // Debian's interpreter, where python3-matplotlib installs; results do not depend on the plot.
+    const std::string cmd = fmt::format("/usr/bin/python3 \"{}/tools/plot_heating.py\" \"{}\" > /dev/null 2>&1",
+                                        ROCKDEM_SOURCE_DIR, ctx.out.string());
+    if (std::system(cmd.c_str()) == 0) log::info("plot: {}", (ctx.out / "heating.png").string());
   }
   log::info("results in {}", ctx.out.string());
   return 0;
