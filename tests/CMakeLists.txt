@@ -64,3 +64,10 @@ foreach(case heat hot)
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(heat_${case} PROPERTIES PROCESSORS 2 TIMEOUT 600)
 endforeach()
+
+# The small UCS test at 1 and 2 ranks (tests/cli/ucs_ranks.sh): the same particle count, and
+# bonds, UCS and E equal within the seed scatter (the tolerances are derived in the script).
+add_test(NAME ucs_ranks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_ranks.sh $<TARGET_FILE:rockdem> ${MPIEXEC_EXECUTABLE}
+                 ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ROCKDEM_MPIEXEC_FLAGS})
+set_tests_properties(ucs_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
