@@ -12,7 +12,7 @@ long install_bonds(const ParticleStore& p, PairList& pl, const BondParams& param
       if (pl.bond[k] >= 0) continue;
       const std::uint32_t j = pl.j[k];
       const double gap = (p.x[j] - p.x[i]).norm() - p.r[i] - p.r[j];
-      if (gap > params.gap) continue;
+      if (gap > params.install_gap(p.r[i], p.r[j])) continue;
       if (!pair_selected(params, p.gid[i], p.gid[j])) continue;
       pl.bond[k] = static_cast<std::int32_t>(pl.bonds.size());
       pl.bonds.push_back(make_bond(params, p.gid[i], p.gid[j], p.r[i], p.r[j]));

@@ -33,13 +33,18 @@ struct BondParams {
   double strength_floor = 1e-3;  // resample draws below floor * mean
   double theta = 0.7;        // theta_b, read according to `mode`
   ThetaMode mode = ThetaMode::kBondedFraction;
-  double gap = 0.0;          // install bonds on pairs with gap <= this [m]
+  double gap = 0.0;          // install bonds on pairs with gap <= this [m] ...
+  double gap_ratio = 0.0;    // ... or, when > 0, with gap <= gap_ratio (R1 + R2) instead
   std::uint64_t seed = 1;
 
   double tan_phi() const { return std::tan(fa_deg * 3.14159265358979323846 / 180.0); }
   double effective_rmul() const { return mode == ThetaMode::kRadiusMultiplier ? theta : rmul; }
   double effective_mcf() const { return mode == ThetaMode::kMomentFactor ? theta : mcf; }
   double bonded_fraction() const { return mode == ThetaMode::kBondedFraction ? theta : 1.0; }
+  // The largest gap [m] at which balls of radii r1, r2 are bonded. The relative rule scales
+  // with the pair (benchmarks.md's W2: every pair within 1.05 (R1 + R2)); the absolute one
+  // is PFC's pb "gap" of the bond installation.
+  double install_gap(double r1, double r2) const { return gap_ratio > 0.0 ? gap_ratio * (r1 + r2) : gap; }
 };
 
 // Whether the pair (a, b), a < b, is among the bonded fraction, and its strengths.

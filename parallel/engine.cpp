@@ -212,6 +212,19 @@ long Engine::install_bonds(const BondParams& params) {
   // The material-wide part of the bond law comes with the bonds it governs.
   s_.bond_law.mcf = params.effective_mcf();
   s_.bond_law.tan_phi = params.tan_phi();
+  // Only listed pairs can be bonded, and a pair is listed when its gap at the last build was
+  // below the skin: make the lists hold every pair within the install gap.
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
+  const double reach = install_reach(params, comm_.max(rmax));
+  const bool widen = reach > s_.skin;
+  // Wider for good, by the skin's own margin: a bond is computed whatever its gap, but its
+  // partner must stay inside the halo (2 r_max + skin) of the owner at every later rebuild.
+  if (widen) s_.skin += reach;
+  // Since the build both ends of a pair may have moved (and grown) towards each other: a
+  // pair now within `reach` had a gap below reach + moved then.
+  const double moved = 2.0 * (std::sqrt(comm_.max(max_disp2_)) + radius_growth_);
+  if (comm_.any(widen || !lists_valid_ || rebuild_requested_ || (moved > 0.0 && reach + moved >= s_.skin))) rebuild();
   const long added = rockdem::install_bonds(p_, pairs_, params);
   update_timestep();  // bonds stiffen the contacts: the stable step shrinks at once
   return comm_.sum(added);

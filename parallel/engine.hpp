@@ -104,7 +104,11 @@ class Engine {
   // Repartition with METIS now (collective), regardless of the imbalance.
   void repartition();
   // Bond the current contacts (collective); returns the number of bonds added globally.
-  // Sets the bond law (beta, tan phi_b) from `params` and recomputes the timestep.
+  // Sets the bond law (beta, tan phi_b) from `params` and recomputes the timestep. Rebuilds
+  // the lists first when they may miss a pair within the install gap (stale, or particles
+  // moved since the build); when the widest install gap exceeds the skin, the skin is raised
+  // by that gap for the rest of the run (settings().skin tells), so that every bonded
+  // partner stays listed and inside the halo.
   long install_bonds(const BondParams& params);
   // Bonds broken since the last call on this rank (time-stamped); the caller logs them.
   std::vector<BondBreak> take_breaks() { return std::exchange(breaks_, {}); }

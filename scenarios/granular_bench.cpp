@@ -8,17 +8,25 @@
 // bench.paired = true (with conduction) alternates blocks of bench.block steps without and
 // with conduction in one process and reports both times per step: the cost of conduction
 // measured on the same state and under the same machine load.
+// bench.bonded = true makes it W2 (benchmarks/run_w2.py): after the initial build every
+// ball-ball pair within the [bond] install gap (W2: bond.install_gap_ratio = 0.05, all pairs
+// bonded) gets a PFC parallel bond, and bench.top_speed (W2: 0.05 m/s) moves the top wall
+// down; bench.json adds the bonds installed, intact and broken.
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <string>
+#include <variant>
 
 #include <fmt/format.h>
 
+#include "core/timestep.hpp"
 #include "io/log.hpp"
 #include "io/packing_io.hpp"
 #include "io/run_info.hpp"
 #include "parallel/timing_report.hpp"
 #include "scenarios/container.hpp"
+#include "scenarios/material_config.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {
@@ -37,6 +45,33 @@ double peak_rss_bytes() {
     std::getline(in, key);
   }
   return 0.0;
+}
+
+// CPU time of this process [s]: unlike the wall clock, not inflated while other jobs hold the core.
+double process_cpu_seconds() {
+  std::timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+const char* workload_name(bool bonded, bool conduction) {
+  if (bonded) return conduction ? "W2+W3" : "W2";
+  return conduction ? "W3" : "W1";
+}
+
+// Bonds the listed pairs (W2) and says how many, and whether the fixed dt is still stable
+// with the bonds' stiffness added.
+long install_bench_bonds(RunContext& ctx, Engine& e, const BondParams& bp) {
+  const double skin0 = e.settings().skin;
+  const long bonds = e.install_bonds(bp);
+  const double crit = ctx.comm.min(critical_timestep(e.particles(), e.pairs(), e.wall_pairs()));
+  if (ctx.comm.root()) {
+    if (e.settings().skin != skin0)
+      log::info("W2: the install gap exceeds the skin: skin raised from {:.4g} m to {:.4g} m", skin0, e.settings().skin);
+    log::info("W2: {} bonds installed, critical timestep {:.4g} s with the bonds, dt {:.4g} s", bonds, crit, e.dt());
+    if (e.dt() > crit) log::warn("W2: dt {:.4g} s exceeds the critical timestep {:.4g} s: unstable", e.dt(), crit);
+  }
+  return bonds;
 }
 }  // namespace
 
@@ -58,6 +93,10 @@ int run_granular_bench(RunContext& ctx) {
   const bool conduction = cfg.get_bool("bench.conduction", false);
   const bool paired = conduction && cfg.get_bool("bench.paired", false);
   const long block = paired ? cfg.get_int("bench.block", 100, {1.0, std::nullopt}) : 0;
+  const bool bonded = cfg.get_bool("bench.bonded", false);
+  const double top_speed = cfg.get_double("bench.top_speed", 0.0, Range::non_negative());  // downwards [m/s]
+  const BondParams bp = bonded ? read_bond_params(cfg, ctx.seed) : BondParams{};
+  const char* workload = workload_name(bonded, conduction);
   if (conduction) {
     es.thermal.resistance = cfg.get_double("thermal.resistance", es.thermal.resistance, Range::positive());
     es.thermal.specific_heat = cfg.get_double("thermal.specific_heat", es.thermal.specific_heat, Range::positive());
@@ -77,9 +116,12 @@ int run_granular_bench(RunContext& ctx) {
     for (std::size_t i = 0; i < p.n_owned; ++i) p.temp[i] = p.x[i].z() < 0.5 * size.z() ? 600.0 : 300.0;
   }
   e.initialize();
+  const long bonds = bonded ? install_bench_bonds(ctx, e, bp) : 0;
+  std::get<PlaneWall>(e.walls()[box.top()].shape).velocity = Vec3(0.0, 0.0, -top_speed);
   e.step();  // first step outside the timing (allocations)
   e.timers().reset();
   ctx.comm.barrier();
+  const double cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   double t_blocks[2] = {0.0, 0.0};  // paired: without, with conduction
   long n_blocks[2] = {0, 0};
@@ -98,6 +140,7 @@ int run_granular_bench(RunContext& ctx) {
   }
   ctx.comm.barrier();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = ctx.comm.sum(process_cpu_seconds() - cpu0);  // over the ranks
   const std::string table = timing_report(e, secs, steps);
   const double rss = ctx.comm.sum(peak_rss_bytes() - rss0);
   const double rate = static_cast<double>(n) * steps / secs;
@@ -116,6 +159,7 @@ int run_granular_bench(RunContext& ctx) {
       spread(8.0 * static_cast<double>(hs.sent_per_step + hs.reduced_per_step)), spread(static_cast<double>(hs.neighbors)),
       spread(busy));
   const ThermalStats ts = e.thermal_stats();  // collective
+  const GlobalStats gs = e.stats();            // collective
   if (ctx.comm.root()) {
     log::info("{}", table);
     if (paired && n_blocks[0] > 0 && n_blocks[1] > 0) {
@@ -126,15 +170,24 @@ int run_granular_bench(RunContext& ctx) {
     if (conduction)
       log::info("W3 heat: {} thermal steps, T mean {:.12g} K, min {:.6g} K, max {:.6g} K, heat content {:.12g} J, "
                 "{} pipes", e.thermal_steps(), ts.t_mean, ts.t_min, ts.t_max, ts.heat_content, ts.pipes);
+    if (bonded)
+      log::info("W2 bonds: {} installed, {} intact, {} broken ({} tension, {} shear)", bonds, gs.bonds,
+                gs.broken_tension + gs.broken_shear, gs.broken_tension, gs.broken_shear);
+    const std::string bond_json =
+        bonded ? fmt::format(", \"bonds_installed\": {}, \"bonds_intact\": {}, \"bonds_broken\": {}", bonds, gs.bonds,
+                             gs.broken_tension + gs.broken_shear)
+               : std::string();
     const std::string json = fmt::format(
         "{{\"code\": \"rockdem\", \"workload\": \"{}\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
         "\"seconds\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"per_core\": {:.6g}, "
-        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}, {}}}\n",
-        conduction ? "W3" : "W1", n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n,
-        e.counters().rebuilds, halo_json);
+        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}, \"cpu_seconds\": {:.6g}, \"skin\": {:.6g}, "
+        "\"kinetic_J\": {:.6g}, {}{}}}\n",
+        workload, n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds, cpu,
+        e.settings().skin, gs.kinetic, halo_json, bond_json);
     write_text_atomic(ctx.out / "bench.json", json);
-    log::info("{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle",
-              conduction ? "W3" : "W1", n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n);
+    log::info("{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle, "
+              "{:.4g} ms CPU per step", workload, n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n,
+              1e3 * cpu / steps);
   }
   return 0;
 }

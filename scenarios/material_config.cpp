@@ -24,6 +24,12 @@ BondParams read_bond_params(Config& cfg, std::uint64_t seed) {
            : mode == "radius_multiplier" ? ThetaMode::kRadiusMultiplier
                                          : ThetaMode::kMomentFactor;
   b.gap = cfg.get_double("bond.install_gap", 0.0, Range::non_negative());
+  // Relative to the pair's size, for polydisperse packings (W2: 0.05, pairs within 1.05 (R1 + R2)).
+  // Below 1: a gap as wide as the two balls is no contact any more.
+  b.gap_ratio = cfg.get_double("bond.install_gap_ratio", 0.0, {0.0, 1.0, true, false});
+  if (b.gap > 0.0 && b.gap_ratio > 0.0)
+    throw ConfigError(fmt::format("{}: key 'bond.install_gap_ratio' = {}: give either it or bond.install_gap = {}, "
+                                  "not both", cfg.source(), b.gap_ratio, b.gap));
   b.seed = seed;
   return b;
 }
