@@ -107,6 +107,16 @@ void Config::set(std::string_view assignment) {
   }
 }
 
+void Config::erase(std::string_view key) {
+  const auto parts = split_key(key);
+  toml::table* t = &root_;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    t = t->get_as<toml::table>(parts[k]);
+    if (!t) return;
+  }
+  t->erase(parts.back());
+}
+
 const toml::node* Config::find(std::string_view key) const {
   const toml::node* n = &root_;
   for (const auto& part : split_key(key)) {

@@ -42,6 +42,8 @@ class Config {
   void set(std::string_view assignment);
 
   bool has(std::string_view key) const;
+  // Remove a key or a whole table (`calibrate`); nothing happens if it is absent.
+  void erase(std::string_view key);
   double get_double(std::string_view key, double def, Range r = Range::any());
   double require_double(std::string_view key, Range r = Range::any());
   long get_int(std::string_view key, long def, Range r = Range::any());

@@ -24,10 +24,10 @@ std::string lab_summary_json(const LabOutcome& o, double seconds, int ranks) {
                          tests.empty() ? "" : ",\n", r.sigma3, r.elastic.peak, r.elastic.peak_strain,
                          r.elastic.e_tangent, r.elastic.e_secant, r.elastic.poisson, r.cracks_tension,
                          r.cracks_shear, r.mean_ratio, r.confinement_error, r.steps);
-  return fmt::format("{{\n  \"particles\": {},\n  \"porosity\": {:.6f},\n  \"bonds\": {},\n  \"tests\": [\n{}\n  ],\n"
+  return fmt::format("{{\n  \"particles\": {},\n  \"porosity\": {:.6f},\n  \"bonds\": {},\n  \"locked_in_stress_Pa\": {:.6g},\n  \"tests\": [\n{}\n  ],\n"
                      "  \"mohr_coulomb\": {{\"valid\": {}, \"cohesion_Pa\": {:.6g}, \"friction_angle_deg\": {:.4f}, "
                      "\"r2\": {:.5f}}},\n  \"wall_seconds\": {:.4g},\n  \"ranks\": {}\n}}\n",
-                     o.particles, o.porosity, o.bonds, tests, o.mc.valid ? "true" : "false", o.mc.cohesion,
+                     o.particles, o.porosity, o.bonds, o.locked_in_stress, tests, o.mc.valid ? "true" : "false", o.mc.cohesion,
                      o.mc.friction_angle_deg, o.mc.r2, seconds, ranks);
 }
 

@@ -115,6 +115,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   std::vector<double> ratios;  // unbalanced ratio at each curve point
   bool past_peak = false;
   double peak = 0;
+  // The platens start against the specimen's locked-in (or confining) stress; its first
+  // relaxation must not count as a peak (seeds 8 and 10 of ucs_small stopped after 150
+  // steps that way): a peak counts once the stress has doubled from the first point.
+  double first_stress = -1;
   const long start = e.step_index();
   for (long k = 1; k <= ls.max_steps; ++k) {
     e.step();
@@ -135,9 +139,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
                ea - 2.0 * er, cs.sigma_lateral, static_cast<double>(ct), static_cast<double>(csh),
                static_cast<double>(g.bonds), g.unbalanced_ratio()});
     log_breaks(e, test_index, cracks);
+    if (first_stress < 0) first_stress = std::max(sa, 0.0);
     if (sa > peak) peak = sa;
     ratios.push_back(g.unbalanced_ratio());
-    if (peak > 0 && sa < 0.95 * peak) past_peak = true;
+    if (peak > 2.0 * first_stress && sa < 0.95 * peak) past_peak = true;
     progress.update(e.step_index() - start, e.time(),
                     fmt::format("strain {:.3e} stress {:.4g} MPa peak {:.4g} MPa cracks {}+{}", ea, sa / 1e6, peak / 1e6, ct, csh));
     res.cracks_tension = ct;

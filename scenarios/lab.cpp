@@ -34,6 +34,8 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.ratio_warn = cfg.get_double("test.ratio_warn", l.ratio_warn, Range::positive());
   l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
   s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
+  s.pack_emod = cfg.get_double("pack.emod", s.micro.emod, Range::positive());
+  s.regenesis_factor = cfg.get_double("pack.regenesis_factor", s.regenesis_factor, {1.0, std::nullopt, false});
   s.relax_steps = cfg.get_int("test.relax_steps", s.relax_steps, Range::non_negative());
   s.mass_scale = cfg.get_double("test.mass_scale", 1.0, {1.0, std::nullopt});
   return s;
@@ -53,24 +55,45 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   Engine& e = *engine_;
   box_ = std::make_unique<Container>(e, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
   e.settings().domain = box_->bounding_box(2.0 * setup.spec.radius_max);
-  const double scale0 = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
+  scale0_ = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
   e.initialize();
+  lattice_ = SpecimenState::save(e);
   rec_ = std::make_unique<PackRecorder>(ctx, e, *box_);
   snaps_ = std::make_unique<SnapshotSeries>((ctx.out / "snapshots").string(), "particles");
-  run_pack_stages(e, *box_, setup.spec, setup.pack, scale0, ctx.seed, *rec_, *snaps_);
-  if (setup.mass_scale > 1.0) {
+  genesis(setup.micro.emod);
+}
+
+void Lab::genesis(double material_emod) {
+  Engine& e = *engine_;
+  if (packed_for_emod_ > 0) lattice_.load(e);
+  LinearContactParams& law = e.settings().contact;
+  law.emod = setup_.pack_emod;
+  law.fric = setup_.pack_fric;
+  PackSettings ps = setup_.pack;
+  ps.stress = setup_.pack.stress * setup_.pack_emod / material_emod;
+  log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",
+            setup_.pack_emod / 1e9, ps.stress / 1e3, material_emod / 1e9, setup_.pack.stress / 1e3);
+  const PackResult pr = run_pack_stages(e, *box_, setup_.spec, ps, scale0_, ctx_.seed, *rec_, *snaps_);
+  if (!pr.converged) log::warn("genesis: the packing did not reach the unbalanced-ratio tolerance");
+  if (setup_.mass_scale > 1.0) {
     // Quasi-static density scaling (physics.md §11.3): heavier inertia, larger stable dt.
     auto& p = e.particles();
     for (std::size_t i = 0; i < p.n_owned; ++i) {
-      p.m[i] *= setup.mass_scale;
-      p.inertia[i] *= setup.mass_scale;
+      p.m[i] *= setup_.mass_scale;
+      p.inertia[i] *= setup_.mass_scale;
     }
   }
   packed_ = SpecimenState::save(e);
+  packed_for_emod_ = material_emod;
 }
 
 LabOutcome Lab::bond(const MicroParams& m) {
   Engine& e = *engine_;
+  // The packing's overlaps lock in pack.stress only with the modulus it was made for; a
+  // very different E* (the first calibration step is often x30) needs a new genesis, as in
+  // PFC where each material is made with its own stiffness.
+  const double f = m.emod / packed_for_emod_;
+  if (f > setup_.regenesis_factor || f < 1.0 / setup_.regenesis_factor) genesis(m.emod);
   LinearContactParams& law = e.settings().contact;
   law.emod = m.emod;
   law.kratio = m.kratio;
@@ -78,46 +101,33 @@ LabOutcome Lab::bond(const MicroParams& m) {
   e.settings().bond_law.mcf = m.bond.effective_mcf();
   e.settings().bond_law.tan_phi = m.bond.tan_phi();
   packed_.load(e);
-  e.step();  // rebuild: stiffnesses from the deformability method with the new moduli
-  // The packing's overlaps were made with the genesis stiffness; with other moduli they
-  // would lock in another stress (30x stiffer: 30x the stress). PFC installs bonds at the
-  // material-genesis pressure with the material's own stiffness: servo back to it first.
-  if (setup_.pack.stress > 0.0 && m.emod != setup_.engine.contact.emod) {
-    const ServoParams sp{setup_.pack.stress, setup_.pack.servo_alpha, setup_.pack.servo_vmax};
-    const double tol = setup_.pack.stress_tol * setup_.pack.stress;
-    for (long k = 1; k <= setup_.pack.servo_steps_max; ++k) {
-      e.step();
-      const ContainerState cs = box_->measure(e, 1.0);
-      box_->servo(e, cs, sp, sp);
-      if (k % 50 == 0 && std::abs(cs.sigma_lateral - sp.target) < tol && std::abs(cs.sigma_top - sp.target) < tol &&
-          std::abs(cs.sigma_bottom - sp.target) < tol)
-        break;
-    }
-    box_->stop(e);
-  }
   LabOutcome out;
+  out.locked_in_stress = locked_in_stress(m.emod);
+  e.step();  // rebuild: stiffnesses from the deformability method with the new moduli
   out.bonds = e.install_bonds(m.bond);
   e.request_rebuild();
   e.run(setup_.relax_steps);
   const GlobalStats g = e.stats();
   out.particles = g.particles;
   out.porosity = box_->measure(e, g.ball_volume).porosity;
-  log::info("specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), dt {:.3e} s", out.particles,
-            out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles), e.dt());
+  log::info("specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), locked-in stress {:.3g} kPa, "
+            "dt {:.3e} s", out.particles, out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles),
+            out.locked_in_stress / 1e3, e.dt());
   return out;
 }
 
 LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test,
-                    const Conditioning& condition) {
+                    const Conditioning& condition, const std::vector<double>& confinements) {
+  const std::vector<double>& conf = confinements.empty() ? setup_.confinements : confinements;
   Engine& e = *engine_;
   LabOutcome out = bond(m);
   if (condition) condition(e, *box_);
   const SpecimenState bonded = SpecimenState::save(e);
   std::vector<double> s3, s1;
-  for (std::size_t t = 0; t < setup_.confinements.size(); ++t) {
+  for (std::size_t t = 0; t < conf.size(); ++t) {
     if (t > 0) bonded.load(e);
     const int idx = first_test + static_cast<int>(t);
-    LoadingResult r = run_loading_test(e, *box_, setup_.confinements[t], setup_.spec.radius_max, setup_.loading, idx,
+    LoadingResult r = run_loading_test(e, *box_, conf[t], setup_.spec.radius_max, setup_.loading, idx,
                                        curves, cracks);
     log::info("test {}: sigma3 = {:.3g} MPa: peak {:.4g} MPa at strain {:.4g}, E_t50 {:.4g} GPa, E_s50 {:.4g} GPa, "
               "nu {:.3f}, cracks {} tension + {} shear, {} steps",

@@ -31,6 +31,16 @@ struct LabSetup {
   std::vector<double> confinements{0.0};
   LoadingSettings loading;
   double pack_fric = 0.0;
+  // Genesis modulus E_g (pack.emod; default: the material's contact.emod). The packing is
+  // made with E_g and servoed to pack.stress * E_g / E*, which is the same geometry (the
+  // same overlaps relative to the radii) as a genesis with the material's E* at pack.stress
+  // (linear contacts: forces scale with the modulus at fixed overlaps). A soft E_g keeps
+  // genesis cheap (larger dt) whatever the material's stiffness.
+  double pack_emod = 0.0;
+  // Re-genesis when a new E* would change the locked-in isotropic stress of the packing by
+  // more than this factor (pack.regenesis_factor; a new genesis is a new specimen, as
+  // different as another seed, so it is kept for large moves); below it the packing is reused.
+  double regenesis_factor = 1.5;
   long relax_steps = 2000;
   double mass_scale = 1.0;
 };
@@ -40,6 +50,7 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed);
 struct LabOutcome {
   long particles = 0, bonds = 0;
   double porosity = 0;
+  double locked_in_stress = 0;  // isotropic stress locked into the linear contacts [Pa]
   std::vector<LoadingResult> tests;
   MohrCoulombFit mc;
   const LoadingResult* ucs() const;
@@ -54,11 +65,15 @@ class Lab {
   // specimen before the tests (e.g. heating it: scenarios/heating.hpp); every test starts
   // from the conditioned state.
   using Conditioning = std::function<void(Engine&, const Container&)>;
+  // `confinements`, if not empty, replaces the setup's list.
   LabOutcome run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test = 0,
-                 const Conditioning& condition = {});
+                 const Conditioning& condition = {}, const std::vector<double>& confinements = {});
   // Only the first part of run(): restore the packing, bond it with `m`, relax. Returns the
   // particle and bond counts and the porosity (no tests).
   LabOutcome bond(const MicroParams& m);
+  // The isotropic stress locked into the linear contacts when the packing is bonded with
+  // contact modulus `emod` (pack.stress for the modulus the packing was made for).
+  double locked_in_stress(double emod) const { return setup_.pack.stress * emod / packed_for_emod_; }
   Engine& engine() { return *engine_; }
   const Container& container() const { return *box_; }
   double elapsed() const { return rec_->elapsed(); }
@@ -70,7 +85,11 @@ class Lab {
   std::unique_ptr<Container> box_;
   std::unique_ptr<PackRecorder> rec_;
   std::unique_ptr<SnapshotSeries> snaps_;
+  SpecimenState lattice_;  // the generated lattice before genesis (re-genesis starts here)
   SpecimenState packed_;
+  double packed_for_emod_ = 0;  // the material modulus E* the packing's geometry is made for
+  double scale0_ = 1;
+  void genesis(double material_emod);
 };
 
 // The study's Table 1 layout (markdown): quantity | lab | Pan et al. | rockdem | error.

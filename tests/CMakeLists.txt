@@ -65,6 +65,13 @@ foreach(case heat hot)
   set_tests_properties(heat_${case} PROPERTIES PROCESSORS 2 TIMEOUT 600)
 endforeach()
 
+# `rockdem calibrate` on the small specimen (tests/cli/calibrate.sh): the E/UCS stage
+# converges to 2.5 %, calibrated.toml holds the result and runs.
+add_test(NAME calibrate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh $<TARGET_FILE:rockdem> ${CMAKE_CURRENT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(calibrate PROPERTIES TIMEOUT 400)
+
 # The small UCS test at 1 and 2 ranks (tests/cli/ucs_ranks.sh): the same particle count, and
 # bonds, UCS and E equal within the seed scatter (the tolerances are derived in the script).
 add_test(NAME ucs_ranks
