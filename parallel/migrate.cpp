@@ -4,33 +4,24 @@
 #include <bit>
 #include <numeric>
 
+#include "core/bond_state_fields.hpp"
+
 namespace rockdem {
 
 namespace {
 bool persist_field(const FieldInfo& f) { return f.persist; }
 
-constexpr std::size_t kBondWidth = 17;
+// A bond on the wire: its partner gid (bit-cast), then the BondState members.
+constexpr std::size_t kBondWidth = 1 + kBondStateDoubles;
 
 void pack_bond(const BondEntry& e, std::vector<double>& out) {
-  const BondState& b = e.state;
   out.push_back(std::bit_cast<double>(e.partner));
-  for (const Vec3* v : {&b.fs, &b.mt, &b.mb}) out.insert(out.end(), {v->x(), v->y(), v->z()});
-  out.insert(out.end(), {b.fn, b.radius, b.kn, b.ks, b.ten, b.coh, static_cast<double>(b.status)});
+  append_bond_state(e.state, out);
 }
 
 const double* unpack_bond(const double* in, BondEntry& e) {
   e.partner = std::bit_cast<GlobalId>(in[0]);
-  BondState& b = e.state;
-  b.fs = Vec3(in[1], in[2], in[3]);
-  b.mt = Vec3(in[4], in[5], in[6]);
-  b.mb = Vec3(in[7], in[8], in[9]);
-  b.fn = in[10];
-  b.radius = in[11];
-  b.kn = in[12];
-  b.ks = in[13];
-  b.ten = in[14];
-  b.coh = in[15];
-  b.status = static_cast<BondStatus>(static_cast<int>(in[16]));
+  read_bond_state(in + 1, e.state);
   return in + kBondWidth;
 }
 

@@ -1,0 +1,107 @@
+#pragma once
+// The seams between the io/checkpoint_*.cpp files: what more than one of them uses and
+// nobody outside needs (the public API is io/checkpoint.hpp). Cross-rank error agreement,
+// the gid-ordered redistribution the writer starts from, and the per-group writers and
+// readers (walls, scenario) that writing, restoring and `rockdem info` share. No HDF5 here:
+// the Writer and Reader classes live in io/checkpoint_writer.hpp and io/checkpoint_reader.hpp.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/contact_lists.hpp"
+#include "core/particles.hpp"
+#include "core/walls.hpp"
+#include "io/checkpoint.hpp"
+#include "parallel/comm.hpp"
+
+namespace rockdem::ckpt {
+
+class Reader;
+class Writer;
+
+using Clock = std::chrono::steady_clock;
+inline double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Row k of an N x 3 array of doubles.
+inline Vec3 row3(const std::vector<double>& v, std::size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
+
+// ---------------------------------------------------------------------------------------
+// Cross-rank agreement (io/checkpoint_agree.cpp): an error on one rank must stop all of
+// them in step, or the others hang in the next collective call.
+
+// Runs `f` and returns the message of what it threw (empty if nothing).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& ex) {
+    return ex.what();
+  }
+  return {};
+}
+
+// Collective: if any rank's `err` is non-empty, every rank throws the message of the lowest
+// such rank (CheckpointError when reading a checkpoint, std::runtime_error when writing).
+void agree(const Comm& c, const std::string& err, bool reading);
+
+// ---------------------------------------------------------------------------------------
+// Particles of this rank's contiguous block of global ids, in gid order
+// (io/checkpoint_gid_block.cpp): what the writer writes, one hyperslab per rank.
+
+struct GidBlock {
+  const ParticleStore* p = nullptr;
+  const ContactHistory* h = nullptr;
+  std::vector<std::uint32_t> order;  // indices into *p, by increasing gid
+  ParticleStore own_p;               // the received particles (more than one rank)
+  ContactHistory own_h;
+  std::size_t n() const { return order.size(); }
+};
+
+// The bonds owned by particle i (none when the history carries no bond offsets).
+inline std::pair<std::uint32_t, std::uint32_t> bond_range(const ContactHistory& h, std::size_t i) {
+  if (h.bond_offset.size() != h.offset.size()) return {0, 0};
+  return {h.bond_offset[i], h.bond_offset[i + 1]};
+}
+
+// Collective. Redistributes the owned particles so that rank r holds the r-th contiguous
+// range of global ids, with their history and bonds; throws on every rank if gids repeat.
+GidBlock by_gid(const Comm& c, const ParticleStore& p, const ContactHistory& h);
+
+// ---------------------------------------------------------------------------------------
+// The datasets (io/checkpoint_write_state.cpp). Collective: writes every group and the
+// root attributes of a new file at `path`. `kill`: the test hook, die after /particles.
+void write_state(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, const std::string& path, bool kill);
+
+// ---------------------------------------------------------------------------------------
+// Walls (io/checkpoint_walls.cpp): replicated on every rank, one row per wall, in order.
+
+struct WallColumns {
+  std::vector<std::string> name;
+  std::vector<std::int32_t> shape;  // 0 plane, 1 cylinder
+  std::vector<double> point, dir, vel, radius, rvel, fric, force, normal, stiff, temp, heat, moved;
+  std::vector<std::int64_t> contacts;
+  std::size_t size() const { return name.size(); }
+};
+
+void write_walls(Writer& w, const std::vector<Wall>& walls);
+WallColumns read_walls(Reader& r);
+// Refuses (through r.fail) a checkpoint whose walls differ in number, name or shape.
+void check_walls_match(const Reader& r, const WallColumns& saved, const std::vector<Wall>& walls);
+// Geometry, motion, friction and the last loads of every wall from the file.
+void apply_walls(const WallColumns& saved, std::vector<Wall>& walls);
+// One line for `rockdem info`: name, shape, geometry, friction and load.
+std::string describe_wall(const WallColumns& w, std::size_t k);
+
+// ---------------------------------------------------------------------------------------
+// The scenario's position and the configuration (io/checkpoint_scenario.cpp).
+
+void write_scenario(Writer& w, const CheckpointMeta& meta);
+ScenarioState read_scenario(Reader& r);
+
+}  // namespace rockdem::ckpt
