@@ -59,6 +59,27 @@ inline BondStresses bond_stresses(const BondState& b, double beta, double tan_ph
   return s;
 }
 
+// The break test of update_bond, the same decisions as comparing bond_stresses() with the
+// strengths, without square roots and with one division (the hottest bonded code: W2
+// updates ~400k bonds per step). With a = 1/A, R/I = 4a/R and R/J = 2a/R:
+//   tension  sn + 4 beta |Mb| a / R >= sigma_c   <=>  4 beta |Mb| a >= (sigma_c - sn) R
+//   shear    |Fs| a + 2 beta |Mt| a / R >= tau_c <=>  |Fs| a R >= tau_c R - 2 beta |Mt| a
+// each true when its right side is <= 0, else compared squared. |Mt| = |mtn| (Mt is kept
+// along n).
+inline BondStatus bond_check(const BondState& b, double mtn, double beta, double tan_phi, double strength) {
+  const double R = b.radius;
+  const double a = 1.0 / (std::numbers::pi * R * R);
+  const double sn = -b.fn * a;
+  const double ten = strength * b.ten;
+  const double rhs_t = (ten - sn) * R;
+  const double lhs_t = 4.0 * beta * a;
+  if (rhs_t <= 0.0 || lhs_t * lhs_t * b.mb.squaredNorm() >= rhs_t * rhs_t) return BondStatus::kTension;
+  const double tau_c = strength * b.coh - std::min(sn, ten) * tan_phi;
+  const double rhs_s = tau_c * R - 2.0 * beta * std::abs(mtn) * a;
+  if (rhs_s <= 0.0 || b.fs.squaredNorm() * (a * R) * (a * R) >= rhs_s * rhs_s) return BondStatus::kShear;
+  return BondStatus::kIntact;
+}
+
 // One step of the bond law. dd = relative displacement of body 2 w.r.t. body 1 at the
 // contact point over the step; dth = (w2 - w1) dt; twist = mean spin about n times dt
 // (carries the stored vectors round with the contact frame). `stiffness` and `strength`
@@ -66,27 +87,24 @@ inline BondStresses bond_stresses(const BondState& b, double beta, double tan_ph
 // Returns the new status.
 inline BondStatus update_bond(BondState& b, const Vec3& n, const Vec3& dd, const Vec3& dth, double twist,
                               double beta, double tan_phi, double stiffness = 1.0, double strength = 1.0) {
-  const double A = b.area(), I = b.inertia(), J = b.polar();
+  const double R2 = b.radius * b.radius;
+  const double A = std::numbers::pi * R2, I = 0.25 * A * R2, J = 2.0 * I;
   // Follow the contact frame: keep the stored vectors in (or along) the current plane.
   project_to_plane(b.fs, n);
   rotate_about_normal(b.fs, n, twist);
   project_to_plane(b.mb, n);
   rotate_about_normal(b.mb, n, twist);
-  b.mt = b.mt.dot(n) * n;
   const double ddn = dd.dot(n);
   const Vec3 dds = dd - ddn * n;
   const double dthn = dth.dot(n);
   const Vec3 dthb = dth - dthn * n;
   const double kn = stiffness * b.kn, ks = stiffness * b.ks;
+  const double mtn = b.mt.dot(n) - ks * J * dthn;
   b.fn -= kn * A * ddn;
   b.fs -= ks * A * dds;
-  b.mt -= ks * J * dthn * n;
+  b.mt = mtn * n;
   b.mb -= kn * I * dthb;
-  const BondStresses s = bond_stresses(b, beta, tan_phi, strength);
-  if (s.sigma >= strength * b.ten)
-    b.status = BondStatus::kTension;
-  else if (s.tau >= s.tau_c)
-    b.status = BondStatus::kShear;
+  b.status = bond_check(b, mtn, beta, tan_phi, strength);
   return b.status;
 }
 
