@@ -3,18 +3,20 @@
 //   E    <- moduli E* = E_b* scaled by E_target / E_measured   (E is proportional to them)
 //   nu   <- stiffness ratios kn/ks scaled by nu_target / nu_measured (nu grows with it)
 //   UCS  <- bond strengths sigma_c and c scaled together by UCS_target / UCS_measured
-//   phi  <- one lever (calibrate.phi_lever): the bond cohesion ratio c / sigma_c (default),
-//           the bond friction angle or the ball friction, moved by a secant step on the
-//           last two iterations (a preset first step)
+//   phi  <- one lever (calibrate.phi_lever): the bonded fraction theta_b (default), the
+//           bond cohesion ratio c / sigma_c, the bond friction angle or the ball friction,
+//           moved by a secant step on the last two iterations (a preset first step)
 // iterated until every target is within calibrate.tolerance (default 5 %, the study's
-// bar) or calibrate.max_iterations. The packing is made once for a modulus (genesis is
-// frictionless and unbonded) and again when E* moves far (Lab::bond); each iteration
-// bonds it afresh.
+// bar) or calibrate.max_iterations. Each outer iteration: UCS-only tries (at most
+// calibrate.ucs_tries) until E, UCS (and nu if a target) are within half the tolerance,
+// then the triaxials. The packing is made once for a modulus and again when E* moves far
+// (Lab::bond); each try bonds it afresh.
 //
-// Why c / sigma_c for phi: measured on the 10 x 20 mm specimen (E* = 40 GPa, sigma_c =
-// 120 MPa, confinements 0 / 5 / 10 MPa), phi_b 75 -> 83 deg moved phi only 43.4 -> 44.8
-// deg and cut UCS by 21 % (c - sigma tan(phi_b) falls in tension), while c / sigma_c 2 -> 4
-// raised the 0-5 MPa slope from 6.0 to 7.0 (notes in issue 3).
+// Why the bonded fraction for phi: measured on the 10 x 20 mm specimen (E* = 40 GPa,
+// sigma_c = 120 MPa, confinements 0 / 5 / 10 MPa), phi_b 75 -> 83 deg moved phi only
+// 43.4 -> 44.8 deg and cut UCS by 21 % (c - sigma tan(phi_b) falls in tension), c/sigma_c
+// 2 -> 4 and mu 0.97 -> 2 moved it by < 1.5 deg, theta_b 0.7 -> 0.5 by +2.7 deg; on 20 x 40
+// mm theta_b 0.7 -> 0.53 gave 48.7 -> 51.0 deg (notes in issue 3).
 // Writes calibration.csv (every iteration), calibration.md (the final table in the layout
 // of the study's Table 1) and calibrated.toml (a `compression` scenario with the result).
 #include <algorithm>
@@ -38,7 +40,7 @@ struct Targets {
   double nu = 0.0;                                 // 0: not a target
   double tol = 0.05;
   int max_iterations = 8;
-  PhiLever lever = PhiLever::kCohesionRatio;
+  PhiLever lever = PhiLever::kBondedFraction;
   int inner_max = 3;  // UCS-only tries per outer iteration
 };
 
@@ -52,7 +54,7 @@ Targets read_targets(Config& cfg) {
   t.max_iterations = static_cast<int>(cfg.get_int("calibrate.max_iterations", t.max_iterations, {1.0, 100.0}));
   t.inner_max = static_cast<int>(cfg.get_int("calibrate.ucs_tries", t.inner_max, {1.0, 20.0}));
   const std::string lever =
-      cfg.get_choice("calibrate.phi_lever", "cohesion_ratio", {"cohesion_ratio", "bond_friction_angle", "friction", "bonded_fraction"});
+      cfg.get_choice("calibrate.phi_lever", "bonded_fraction", {"cohesion_ratio", "bond_friction_angle", "friction", "bonded_fraction"});
   t.lever = lever == "cohesion_ratio" ? PhiLever::kCohesionRatio
             : lever == "friction"     ? PhiLever::kFriction
             : lever == "bonded_fraction" ? PhiLever::kBondedFraction
@@ -139,6 +141,9 @@ int run_calibrate(RunContext& ctx) {
   Config& cfg = ctx.cfg;
   const LabSetup setup = read_lab_setup(cfg, ctx.seed);
   const Targets tg = read_targets(cfg);
+  if (tg.lever == PhiLever::kBondedFraction && setup.micro.bond.mode != ThetaMode::kBondedFraction)
+    throw ConfigError(fmt::format("{}: key 'calibrate.phi_lever' = \"bonded_fraction\": needs bond.theta_b_mode = "
+                                  "\"bonded_fraction\"", cfg.source()));
   cfg.check_unknown();
   if (setup.confinements.size() < 2 || setup.confinements.front() != 0.0)
     throw ConfigError(fmt::format("{}: key 'test.confinements': calibration needs 0 (UCS) first and at least one "
@@ -161,14 +166,17 @@ int run_calibrate(RunContext& ctx) {
   double lever_prev = -1, phi_prev = 0;  // the previous outer iteration's phi lever and phi
   const LeverSpec ls = lever_spec(tg.lever);
   bool converged = false;
-  bool failed = false;
+  bool failed = false;  // a UCS test gave no E or UCS
   int it = 0, test_no = 0, row = 0;
   auto log_row = [&](int stage, const Measured& x) {
     iters.row({static_cast<double>(row++), static_cast<double>(stage), m.emod, m.bond.emod, m.kratio, m.bond.kratio,
                m.bond.ten, m.bond.coh, m.bond.fa_deg, m.fric, m.bond.theta, x.e, x.ucs, x.phi, x.nu, rel(x.e, tg.e),
                rel(x.ucs, tg.ucs), x.phi > 0 ? rel(x.phi, tg.phi) : 0.0, tg.nu > 0 ? rel(x.nu, tg.nu) : 0.0});
   };
-  for (; it < tg.max_iterations && !failed; ++it) {
+  int completed = 0;         // outer iterations with a phi measurement
+  int geneses_prev = 0;     // Lab::geneses() at the previous outer iteration
+  double best_packed_for = 0;  // the modulus the best iteration's packing was made for
+  for (; it < tg.max_iterations; ++it) {
     // 1. E and UCS at the current lever, from UCS tests alone: on a fixed packing E is
     //    linear in the moduli and UCS in the strengths, so proportional steps converge in
     //    one or two tries (the PFC sequence; cheap: no triaxial).
@@ -186,7 +194,8 @@ int run_calibrate(RunContext& ctx) {
         break;
       }
       const bool e_ok = std::abs(rel(x.e, tg.e)) < 0.5 * tg.tol, u_ok = std::abs(rel(x.ucs, tg.ucs)) < 0.5 * tg.tol;
-      if ((e_ok && u_ok) || inner + 1 >= tg.inner_max) break;
+      const bool n_ok = tg.nu <= 0 || std::abs(rel(x.nu, tg.nu)) < 0.5 * tg.tol;
+      if ((e_ok && u_ok && n_ok) || inner + 1 >= tg.inner_max) break;
       const double fe = tg.e / x.e, fu = tg.ucs / x.ucs;
       m.emod *= fe;
       m.bond.emod *= fe;
@@ -198,7 +207,7 @@ int run_calibrate(RunContext& ctx) {
         m.bond.kratio = std::clamp(m.bond.kratio * fn, 1.0, 6.0);
       }
     }
-    if (failed) break;
+    if (failed) break;  // (the loop's only exit for it)
     // 2. The triaxial tests with the same parameters (the same bonded specimen) -> phi.
     LabOutcome t = lab.run(m, curves, cracks, test_no, {}, triaxial);
     test_no += static_cast<int>(triaxial.size());
@@ -212,6 +221,7 @@ int run_calibrate(RunContext& ctx) {
     o.mc = fit_mohr_coulomb(s3, s1);
     x = measure(o);
     log_row(2, x);
+    ++completed;
     const double eE = rel(x.e, tg.e), eU = rel(x.ucs, tg.ucs), eP = rel(x.phi, tg.phi);
     const double eN = tg.nu > 0 ? rel(x.nu, tg.nu) : 0.0;
     log::info("calibrate iteration {}: E {:.4g} GPa ({:+.1f} %), UCS {:.4g} MPa ({:+.1f} %), phi {:.2f} deg ({:+.1f} %), "
@@ -222,6 +232,7 @@ int run_calibrate(RunContext& ctx) {
       best_err = worst;
       best = o;
       best_m = m;
+      best_packed_for = lab.packed_for_emod();
     }
     if (worst < tg.tol) {
       converged = true;
@@ -233,8 +244,11 @@ int run_calibrate(RunContext& ctx) {
     }
     // 3. The friction-angle lever, by a secant step between outer iterations (each of them
     //    has E and UCS near the targets, so they are comparable materials).
+    // A new genesis since the last point is another specimen: no secant across it.
     const double v = lever_value(m, tg.lever);
-    const double nv = next_lever(ls, v, x.phi, tg.phi, lever_prev, phi_prev);
+    const bool same_specimen = lab.geneses() == geneses_prev;
+    geneses_prev = lab.geneses();
+    const double nv = next_lever(ls, v, x.phi, tg.phi, same_specimen ? lever_prev : -1.0, phi_prev);
     lever_prev = v;
     phi_prev = x.phi;
     set_lever(m, tg.lever, nv);
@@ -244,7 +258,7 @@ int run_calibrate(RunContext& ctx) {
   if (ctx.comm.root()) {
     const Measured x = measure(best);
     std::string md = fmt::format("Calibration {} after {} iteration(s) (tolerance {:.1f} %), {} particles, {} ranks, {:.0f} s.\n\n",
-                                 converged ? "converged" : "did NOT converge", it + (converged ? 1 : 0), 100 * tg.tol,
+                                 converged ? "converged" : "did NOT converge", completed, 100 * tg.tol,
                                  best.particles, ctx.comm.size, seconds);
     md += "| quantity | target | rockdem | error |\n|---|---|---|---|\n";
     md += fmt::format("| E (GPa) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.e / 1e9, x.e / 1e9, 100 * rel(x.e, tg.e));
@@ -262,6 +276,9 @@ int run_calibrate(RunContext& ctx) {
     Config out = cfg;
     out.set("run.scenario=\"compression\"");
     out.erase("calibrate");  // the targets are not keys of a compression run
+    // The same specimen as the best iteration: its genesis geometry was made for this E*.
+    out.set(fmt::format("pack.genesis_for_emod={:.6g}", best_packed_for));
+    out.set(fmt::format("run.output=\"{}\"", (ctx.out / "compression").string()));
     out.set(fmt::format("contact.emod={:.6g}", m.emod));
     out.set(fmt::format("contact.kratio={:.6g}", m.kratio));
     out.set(fmt::format("bond.emod={:.6g}", m.bond.emod));

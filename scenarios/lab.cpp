@@ -35,6 +35,10 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
   s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
   s.pack_emod = cfg.get_double("pack.emod", s.micro.emod, Range::positive());
+  s.genesis_for_emod = cfg.get_double("pack.genesis_for_emod", s.micro.emod, Range::positive());
+  if (s.pack_emod != s.genesis_for_emod && (s.pack_fric != 0.0 || s.engine.motion.gravity.squaredNorm() != 0.0))
+    throw ConfigError(fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
+                                  "frictionless genesis without gravity (pack.fric = 0, gravity 0)", cfg.source()));
   s.regenesis_factor = cfg.get_double("pack.regenesis_factor", s.regenesis_factor, {1.0, std::nullopt, false});
   s.relax_steps = cfg.get_int("test.relax_steps", s.relax_steps, Range::non_negative());
   s.mass_scale = cfg.get_double("test.mass_scale", 1.0, {1.0, std::nullopt});
@@ -49,7 +53,7 @@ const LoadingResult* LabOutcome::ucs() const {
 
 Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   EngineSettings es = setup.engine;
-  es.contact.fric = setup.pack_fric;  // frictionless genesis
+  es.contact.fric = setup.pack_fric;  // frictionless genesis (by default)
   es.radius_hint = setup.spec.radius_max;
   engine_ = std::make_unique<Engine>(ctx.comm, es);
   Engine& e = *engine_;
@@ -58,17 +62,22 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   scale0_ = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
   e.initialize();
   lattice_ = SpecimenState::save(e);
+  genesis_settings_ = e.settings();
   rec_ = std::make_unique<PackRecorder>(ctx, e, *box_);
   snaps_ = std::make_unique<SnapshotSeries>((ctx.out / "snapshots").string(), "particles");
-  genesis(setup.micro.emod);
+  genesis(setup.genesis_for_emod);
 }
 
 void Lab::genesis(double material_emod) {
   Engine& e = *engine_;
-  if (packed_for_emod_ > 0) lattice_.load(e);
+  // A re-genesis starts from the lattice with the settings of the first one (bonding may
+  // have widened the skin and changed the stiffness ratio), so it is the genesis a fresh
+  // run makes for this modulus.
+  e.settings() = genesis_settings_;
+  if (geneses_ > 0) lattice_.load(e);
+  ++geneses_;
   LinearContactParams& law = e.settings().contact;
   law.emod = setup_.pack_emod;
-  law.fric = setup_.pack_fric;
   PackSettings ps = setup_.pack;
   ps.stress = setup_.pack.stress * setup_.pack_emod / material_emod;
   log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",

@@ -1,7 +1,7 @@
 #pragma once
-// The virtual rock lab shared by `compression` and `calibrate`: one packed specimen
-// (genesis once), then any number of "bond it with these micro-parameters and run the
-// UCS / triaxial tests" sessions, each starting from the same packing.
+// The virtual rock lab shared by `compression` and `calibrate`: a packed specimen, then
+// any number of "bond it with these micro-parameters and run the UCS / triaxial tests"
+// sessions, each starting from the same packing (made again only when E* moves far).
 #include <functional>
 #include <memory>
 #include <vector>
@@ -36,7 +36,12 @@ struct LabSetup {
   // same overlaps relative to the radii) as a genesis with the material's E* at pack.stress
   // (linear contacts: forces scale with the modulus at fixed overlaps). A soft E_g keeps
   // genesis cheap (larger dt) whatever the material's stiffness.
+  // Valid for the default genesis: frictionless (pack.fric = 0: no shear history made at
+  // E_g), no gravity, contact.stiffness = "emod".
   double pack_emod = 0.0;
+  // The material modulus the genesis geometry is made for (pack.genesis_for_emod; default
+  // contact.emod). calibrated.toml sets it so that a run rebuilds the calibrated specimen.
+  double genesis_for_emod = 0.0;
   // Re-genesis when a new E* would change the locked-in isotropic stress of the packing by
   // more than this factor (pack.regenesis_factor; a new genesis is a new specimen, as
   // different as another seed, so it is kept for large moves); below it the packing is reused.
@@ -68,8 +73,9 @@ class Lab {
   // `confinements`, if not empty, replaces the setup's list.
   LabOutcome run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, int first_test = 0,
                  const Conditioning& condition = {}, const std::vector<double>& confinements = {});
-  // Only the first part of run(): restore the packing, bond it with `m`, relax. Returns the
-  // particle and bond counts and the porosity (no tests).
+  // Only the first part of run(): restore the packing (a new genesis first when m.emod is
+  // more than pack.regenesis_factor from the modulus it was made for), bond it with `m`,
+  // relax. Returns the particle and bond counts, the porosity and the locked-in stress.
   LabOutcome bond(const MicroParams& m);
   // The isotropic stress locked into the linear contacts when the packing is bonded with
   // contact modulus `emod` (pack.stress for the modulus the packing was made for).
@@ -77,6 +83,10 @@ class Lab {
   Engine& engine() { return *engine_; }
   const Container& container() const { return *box_; }
   double elapsed() const { return rec_->elapsed(); }
+  // The material modulus the current packing's geometry is made for, and how many geneses
+  // have been run (a new one is a new specimen, as different as another seed).
+  double packed_for_emod() const { return packed_for_emod_; }
+  int geneses() const { return geneses_; }
 
  private:
   RunContext& ctx_;
@@ -88,6 +98,8 @@ class Lab {
   SpecimenState lattice_;  // the generated lattice before genesis (re-genesis starts here)
   SpecimenState packed_;
   double packed_for_emod_ = 0;  // the material modulus E* the packing's geometry is made for
+  int geneses_ = 0;
+  EngineSettings genesis_settings_;  // the engine's settings before any bonding (skin, law)
   double scale0_ = 1;
   void genesis(double material_emod);
 };

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # calibrate.sh ROCKDEM OUTDIR SOURCE_DIR: `rockdem calibrate` on the small specimen
-# (examples/calibrate_small.toml, 757 particles), started 6-20 % away from Table 1 (E* 40 GPa,
+# (examples/calibrate_small.toml, 757 particles), started 5-7 % away from Table 1 (E* 40 GPa,
 # sigma_c 120 MPa, c 240 MPa gave E 24.7 GPa, UCS 55.5 MPa on this specimen), one outer
 # iteration with one triaxial (0 and 5 MPa). Checks:
 #  - the E/UCS stage converges: on a fixed packing E is linear in the moduli and UCS in the
