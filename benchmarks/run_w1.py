@@ -116,6 +116,91 @@ def run_cmd(cmd, cwd, timeout, logfile):
     return rc, out, wall, (b1 - b0) / hz
 
 
+# run_w2.py and run_w3.py import this module (import run_w1 as w1) for what the drivers share:
+# the run helpers from here to "packing", the packing itself, parse_rockdem, med / summarize /
+# row_notes / retry_notes, fmt / md_table / efficiency_table, write_results / rewrite_report,
+# machine_info and add_common_args.
+
+def timed_run(res, cmd, outdir, ranks, timeout, ncpu, parse, cpu_s=False):
+    """Runs cmd on `ranks` MPI ranks, each under GNU time, in a fresh outdir (output in run.log).
+    res: the run's own fields (code, ranks, tag, ...); adds rc, wall_s, ok, rss_kb per rank,
+    cpu_s (the ranks' user + sys, if asked) and foreign_cpu_share, then what parse(output)
+    returns; parse returns None, or a non-zero rc, leaves ok False and the output's tail in
+    "error". Returns res."""
+    if outdir.exists():
+        shutil.rmtree(outdir)
+    outdir.mkdir(parents=True)
+    prefix = outdir / "time"
+    full = mpiexec(ranks) + timed(prefix, cmd)
+    rc, out, wall, busy_cpu = run_cmd([str(c) for c in full], outdir, timeout, outdir / "run.log")
+    res.update(rc=rc, wall_s=round(wall, 3), ok=False)
+    tf = read_time_files(prefix, ranks)
+    if tf:
+        own = sum(t["user"] + t["sys"] for t in tf)
+        res["rss_kb"] = [t["rss_kb"] for t in tf]
+        if cpu_s:
+            res["cpu_s"] = round(own, 3)  # whole processes, set-up included
+        # CPU time of other processes during the run, as a share of the machine (approximate:
+        # mpiexec's own CPU counts as foreign).
+        res["foreign_cpu_share"] = round(max(0.0, busy_cpu - own) / (wall * ncpu), 3)
+    parsed = parse(out)
+    if rc != 0 or parsed is None:
+        res["error"] = out[-2000:]
+        return res
+    res.update(parsed)
+    res["ok"] = True
+    return res
+
+
+def run_with_retries(a, rep, label, run, discarded):
+    """One measurement: run() again (up to --retries times) while other processes took more than
+    --max-other-load of the machine; the least disturbed attempt counts, the others are marked
+    and go to `discarded` (they stay in the JSON). label names the run in the log."""
+    attempts = []
+    for attempt in range(1 + max(0, a.retries)):
+        pre = wait_idle(a.wait_idle, a.idle_threshold) if a.wait_idle > 0 else None
+        res = run()
+        res["rep"], res["pre_busy"], res["attempt"] = rep, pre, attempt
+        attempts.append(res)
+        if not res["ok"] or res.get("foreign_cpu_share", 0.0) <= a.max_other_load or attempt == max(0, a.retries):
+            break
+        log(f"    {label}: other processes took {100 * res['foreign_cpu_share']:.0f} % of the machine, "
+            f"running it again")
+    ok = [x for x in attempts if x["ok"]]
+    best = min(ok, key=lambda x: x.get("foreign_cpu_share", 0.0)) if ok else attempts[-1]
+    for x in attempts:
+        if x is not best:
+            x["discarded"] = True
+            discarded.append(x)
+    return best
+
+
+def interleaved(repeats, ranks_list, items):
+    """(k, total, rep, ranks, item) for each run in turn: every repeat, every rank count, all
+    items, their order rotated each repeat."""
+    total = repeats * len(ranks_list) * len(items)
+    k = 0
+    for rep in range(repeats):
+        for r in ranks_list:
+            for item in items[rep % len(items):] + items[:rep % len(items)]:
+                k += 1
+                yield k, total, rep, r, item
+
+
+def snapshot_rockdem(cache):
+    """Creates the cache folder (--cache) and times one binary throughout: build/rockdem copied
+    once to <cache>/rockdem-<sha1>, as ROCKDEM_RUN (others may rebuild build/ meanwhile).
+    Returns (cache, sha1, the copy)."""
+    global ROCKDEM_RUN
+    cache = Path(cache).resolve()
+    cache.mkdir(parents=True, exist_ok=True)
+    sha = hashlib.sha1(ROCKDEM.read_bytes()).hexdigest()
+    ROCKDEM_RUN = cache / f"rockdem-{sha[:12]}"
+    if not ROCKDEM_RUN.exists():
+        shutil.copy2(ROCKDEM, ROCKDEM_RUN)
+    return cache, sha, ROCKDEM_RUN
+
+
 # ----------------------------------------------------------------------------------- packing
 
 def n_atoms(lammps_data):
@@ -205,13 +290,14 @@ def parse_peer(out, steps):
     return r
 
 
-def parse_rockdem(out, outdir, ranks):
+def parse_rockdem(out, outdir, ranks, extra=None):
+    """granular_bench's bench.json and log; extra: {result field: bench.json field} to take too."""
     p = Path(outdir) / "bench.json"
     if not p.exists():
         return None
     j = json.loads(p.read_text())
     r = {"seconds": j["seconds"], "rate": j["particle_steps_per_s"], "internal_bytes_per_particle": j["bytes_per_particle"],
-         "rebuilds": j.get("rebuilds"), "atoms_end": j["particles"]}
+         "rebuilds": j.get("rebuilds"), "atoms_end": j["particles"], **{k: j.get(v) for k, v in (extra or {}).items()}}
     m = re.search(rf"Neighs:\s+({FLOAT}) ave", out)
     r["neighs"] = round(float(m.group(1)) * ranks) if m else None
     m = re.search(r"dangerous builds = (\d+)", out)
@@ -221,28 +307,12 @@ def parse_rockdem(out, outdir, ranks):
 
 def one_run(code, ranks, pack_dir, side, n, steps, runs_dir, tag, timeout, ncpu):
     outdir = runs_dir / f"{code}_r{ranks}_{tag}"
-    if outdir.exists():
-        shutil.rmtree(outdir)
-    outdir.mkdir(parents=True)
-    prefix = outdir / "time"
-    cmd = mpiexec(ranks) + timed(prefix, build_cmd(code, ranks, pack_dir, side, steps, outdir))
-    rc, out, wall, busy_cpu = run_cmd([str(c) for c in cmd], outdir, timeout, outdir / "run.log")
-    res = {"code": code, "ranks": ranks, "tag": tag, "rc": rc, "wall_s": round(wall, 3), "ok": False}
-    tf = read_time_files(prefix, ranks)
-    if tf:
-        res["rss_kb"] = [t["rss_kb"] for t in tf]
-        own = sum(t["user"] + t["sys"] for t in tf)
-        # CPU time of other processes during the run, as a share of the machine (approximate:
-        # mpiexec's own CPU counts as foreign).
-        res["foreign_cpu_share"] = round(max(0.0, busy_cpu - own) / (wall * ncpu), 3)
-    parsed = parse_rockdem(out, outdir, ranks) if code == "rockdem" else parse_peer(out, steps)
-    if rc != 0 or parsed is None:
-        res["error"] = out[-2000:]
-        return res
-    res.update(parsed)
-    if code != "rockdem":
-        res["rate"] = n * steps / parsed["seconds"]
-    res["ok"] = True
+    parse = ((lambda out: parse_rockdem(out, outdir, ranks)) if code == "rockdem"
+             else (lambda out: parse_peer(out, steps)))
+    res = timed_run({"code": code, "ranks": ranks, "tag": tag}, build_cmd(code, ranks, pack_dir, side, steps, outdir),
+                    outdir, ranks, timeout, ncpu, parse)
+    if res["ok"] and code != "rockdem":
+        res["rate"] = n * steps / res["seconds"]
     return res
 
 
@@ -253,44 +323,61 @@ def med(xs):
     return statistics.median(xs) if xs else None
 
 
-def summarize(results, baselines, n, codes, ranks_list, quiet):
+# The per-(code, ranks) figures of a summary row, in the order they take in the row (and the
+# JSON): run_w2.py names its own. Every name not computed in summary_rows is the median over
+# the runs of the field of that name, or, for SET_FIELDS, its distinct values.
+W1_FIELDS = ("median", "min", "max", "per_core", "rss_kb", "baseline_kb", "bytes_per_particle",
+             "internal_bytes_per_particle", "rebuilds", "dangerous", "neighs", "atoms_end", "v_rms",
+             "foreign_cpu_share", "quiet_runs", "quiet_median")
+SET_FIELDS = ("rebuilds", "dangerous", "bonds", "broken")
+
+
+def summary_rows(results, baselines, n, codes, ranks_list, quiet, fields):
     rows = []
     for code in codes:
         for r in ranks_list:
             rs = [x for x in results if x["code"] == code and x["ranks"] == r and x["ok"]]
             bad = [x for x in results if x["code"] == code and x["ranks"] == r and not x["ok"]]
-            base = med([sum(b["rss_kb"]) for b in baselines if b["code"] == code and b["ranks"] == r and b.get("rss_kb")])
             row = {"code": code, "ranks": r, "runs": len(rs), "failed": len(bad)}
             if rs:
                 rates = [x["rate"] for x in rs]
-                row.update(median=med(rates), min=min(rates), max=max(rates))
-                row["per_core"] = row["median"] / r
+                base = med([sum(b["rss_kb"]) for b in baselines if b["code"] == code and b["ranks"] == r and b.get("rss_kb")])
                 rss = med([sum(x["rss_kb"]) for x in rs if x.get("rss_kb")])
-                row["rss_kb"] = rss
-                row["baseline_kb"] = base
-                row["bytes_per_particle"] = (rss - base) * 1024.0 / n if rss is not None and base is not None else None
-                row["internal_bytes_per_particle"] = med([x.get("internal_bytes_per_particle") for x in rs])
-                row["rebuilds"] = sorted({x.get("rebuilds") for x in rs if x.get("rebuilds") is not None})
-                row["dangerous"] = sorted({x.get("dangerous") for x in rs if x.get("dangerous") is not None})
-                row["neighs"] = med([x.get("neighs") for x in rs])
-                row["atoms_end"] = sorted({x.get("atoms_end") for x in rs})
-                row["v_rms"] = med([x.get("v_rms") for x in rs])
-                row["foreign_cpu_share"] = med([x.get("foreign_cpu_share") for x in rs])
                 # The runs other processes left (nearly) alone.
                 qs = [x["rate"] for x in rs if x.get("foreign_cpu_share", 1.0) <= quiet]
-                row["quiet_runs"], row["quiet_median"] = len(qs), med(qs)
+                known = {"median": med(rates), "min": min(rates), "max": max(rates), "per_core": med(rates) / r,
+                         "rss_kb": rss, "baseline_kb": base,
+                         "bytes_per_particle": (rss - base) * 1024.0 / n if rss is not None and base is not None else None,
+                         "atoms_end": sorted({x.get("atoms_end") for x in rs}), "quiet_runs": len(qs),
+                         "quiet_median": med(qs)}
+                for k in fields:
+                    if k in known:
+                        row[k] = known[k]
+                    elif k in SET_FIELDS:
+                        row[k] = sorted({x.get(k) for x in rs if x.get(k) is not None})
+                    else:
+                        row[k] = med([x.get(k) for x in rs])
             rows.append(row)
+    return rows
+
+
+def summarize(results, baselines, n, codes, ranks_list, quiet, fields=W1_FIELDS, ratio_extra=None):
+    """Summary rows, rockdem / peer ratios (ratio_extra(rockdem's row, the peer's) adds fields to
+    each) and parallel efficiencies."""
+    rows = summary_rows(results, baselines, n, codes, ranks_list, quiet, fields)
     by = {(x["code"], x["ranks"]): x for x in rows}
     ratios = []
     for r in ranks_list:
-        rd = by.get(("rockdem", r), {}).get("median")
+        rd = by.get(("rockdem", r), {})
         for peer in codes:
             if peer == "rockdem":
                 continue
-            pm = by.get((peer, r), {}).get("median")
-            qd, qp = by.get(("rockdem", r), {}).get("quiet_median"), by.get((peer, r), {}).get("quiet_median")
-            if rd and pm:
-                ratios.append({"ranks": r, "vs": peer, "ratio": rd / pm, "quiet_ratio": qd / qp if qd and qp else None})
+            pm = by.get((peer, r), {})
+            qd, qp = rd.get("quiet_median"), pm.get("quiet_median")
+            if rd.get("median") and pm.get("median"):
+                ratios.append({"ranks": r, "vs": peer, "ratio": rd["median"] / pm["median"],
+                               "quiet_ratio": qd / qp if qd and qp else None,
+                               **(ratio_extra(rd, pm) if ratio_extra else {})})
     eff = []
     for code in codes:
         one = by.get((code, 1), {}).get("median")
@@ -303,16 +390,28 @@ def summarize(results, baselines, n, codes, ranks_list, quiet):
     return rows, ratios, eff
 
 
+def row_notes(x, n):
+    """What a summary row has to say: atoms lost, dangerous neighbour builds, failed runs."""
+    notes = []
+    if x["runs"] and x["atoms_end"] != [n]:
+        notes.append(f"{x['code']} {x['ranks']} ranks: atoms at the end {x['atoms_end']} != {n} (lost atoms)")
+    if x["runs"] and any(d for d in x.get("dangerous", [])):
+        notes.append(f"{x['code']} {x['ranks']} ranks: dangerous neighbour builds {x['dangerous']}")
+    if x["failed"]:
+        notes.append(f"{x['code']} {x['ranks']} ranks: {x['failed']} failed run(s)")
+    return notes
+
+
+def retry_notes(discarded, quiet):
+    if not discarded:
+        return []
+    return [f"{len(discarded)} run(s) disturbed by other processes (> {100 * quiet:.0f} % of the "
+            f"machine) were run again; the least disturbed attempt counts"]
+
+
 def analyse(results, baselines, discarded, n, codes, ranks_list, quiet, elapsed):
     rows, ratios, eff = summarize(results, baselines, n, codes, ranks_list, quiet)
-    notes = []
-    for x in rows:
-        if x["runs"] and x["atoms_end"] != [n]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: atoms at the end {x['atoms_end']} != {n} (lost atoms)")
-        if x["runs"] and any(d for d in x.get("dangerous", [])):
-            notes.append(f"{x['code']} {x['ranks']} ranks: dangerous neighbour builds {x['dangerous']}")
-        if x["failed"]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: {x['failed']} failed run(s)")
+    notes = [note for x in rows for note in row_notes(x, n)]
     rn = {x["ranks"]: x.get("neighs") for x in rows if x["code"] == "rockdem" and x["runs"]}
     for x in rows:
         if x["code"] != "rockdem" and x["runs"] and rn.get(x["ranks"]) and x.get("neighs"):
@@ -320,16 +419,26 @@ def analyse(results, baselines, discarded, n, codes, ranks_list, quiet, elapsed)
             if abs(d) > 0.02:
                 notes.append(f"{x['code']} {x['ranks']} ranks: neighbour count {x['neighs']:.0f} differs from "
                              f"rockdem's {rn[x['ranks']]:.0f} by {100 * d:+.1f} %")
-    if discarded:
-        notes.append(f"{len(discarded)} run(s) disturbed by other processes (> {100 * quiet:.0f} % of the "
-                     f"machine) were run again; the least disturbed attempt counts")
+    notes += retry_notes(discarded, quiet)
     notes.append(f"wall time of the whole comparison {elapsed / 60:.1f} min")
-
     return rows, ratios, eff, notes
 
 
 def fmt(x, spec):
     return "n/a" if x is None else format(x, spec)
+
+
+def md_table(header, rows):
+    """Markdown lines of a table: the header's cells, one list of cells per row, a blank line."""
+    return (["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+            + ["| " + " | ".join(str(c) for c in row) + " |" for row in rows] + [""])
+
+
+def efficiency_table(eff):
+    pct = lambda v: fmt(100 * v if v else None, ".0f") + (" %" if v else "")  # noqa: E731
+    return md_table(["code", "ranks", "parallel efficiency median(P) / (P median(1))", "same from quiet medians"],
+                    [[x["code"], x["ranks"], f"{100 * x['efficiency']:.0f} %", pct(x.get("quiet_efficiency"))]
+                     for x in eff])
 
 
 def markdown(meta, rows, ratios, eff, notes, quiet):
@@ -357,19 +466,11 @@ def markdown(meta, rows, ratios, eff, notes, quiet):
                  f"{' %' if x['foreign_cpu_share'] is not None else ''} |")
     L.append("")
     if ratios:
-        L.append("| ranks | rockdem / peer | ratio of medians | ratio of quiet medians |")
-        L.append("|---|---|---|---|")
-        for x in ratios:
-            L.append(f"| {x['ranks']} | rockdem / {x['vs']} | {x['ratio']:.2f} | {fmt(x.get('quiet_ratio'), '.2f')} |")
-        L.append("")
+        L += md_table(["ranks", "rockdem / peer", "ratio of medians", "ratio of quiet medians"],
+                      [[x["ranks"], f"rockdem / {x['vs']}", f"{x['ratio']:.2f}", fmt(x.get("quiet_ratio"), ".2f")]
+                       for x in ratios])
     if eff:
-        L.append("| code | ranks | parallel efficiency median(P) / (P median(1)) | same from quiet medians |")
-        L.append("|---|---|---|---|")
-        for x in eff:
-            qe = x.get("quiet_efficiency")
-            L.append(f"| {x['code']} | {x['ranks']} | {100 * x['efficiency']:.0f} % | "
-                     f"{fmt(100 * qe if qe else None, '.0f')}{' %' if qe else ''} |")
-        L.append("")
+        L += efficiency_table(eff)
     L.append("B/particle: sum over ranks of the peak RSS (GNU time %M) minus the same code's 1-step run on a "
              "64-sphere input at the same rank count, divided by the particle count; 'own' is rockdem's "
              "bench.json figure (VmHWM growth inside the process). 'other load': median share of the "
@@ -415,40 +516,64 @@ def machine_info():
             "git_head": git, "git_dirty": dirty is not None}
 
 
+def write_results(res_dir, stem, latest, data, md):
+    """<res_dir>/<stem>.json (or <stem>-2.json, -3, ... : never overwrites) and <res_dir>/<latest>."""
+    res_dir = Path(res_dir)
+    res_dir.mkdir(parents=True, exist_ok=True)
+    path, i = res_dir / f"{stem}.json", 2
+    while path.exists():
+        path, i = res_dir / f"{stem}-{i}.json", i + 1
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    (res_dir / latest).write_text(md)
+    log(f"wrote {path} and {res_dir / latest}")
+    return path
+
+
+def rewrite_report(path, j, md, latest, no_write, say=True):
+    """--report: prints the new table; unless --no-write, rewrites the results file and the latest table."""
+    print(md)
+    if not no_write:
+        path.write_text(json.dumps(j, indent=1) + "\n")
+        latest.write_text(md)
+        if say:
+            log(f"rewrote {path} and {latest}")
+    return 0
+
+
 def report(path, quiet, res_dir, no_write):
     j = json.loads(path.read_text())
     m = j["meta"]
     rows, ratios, eff, notes = analyse(j["runs"], j["baselines"], j.get("discarded_runs", []), m["particles"],
                                        m["codes"], m["ranks"], quiet, m["elapsed_s"])
     m["quiet_threshold"] = quiet
-    md = markdown(m, rows, ratios, eff, notes, quiet)
-    print(md)
-    if not no_write:
-        j.update(meta=m, summary=rows, ratios=ratios, efficiency=eff, notes=notes)
-        path.write_text(json.dumps(j, indent=1) + "\n")
-        (res_dir / "w1_latest.md").write_text(md)
-        log(f"rewrote {path} and {res_dir / 'w1_latest.md'}")
-    return 0
+    j.update(meta=m, summary=rows, ratios=ratios, efficiency=eff, notes=notes)
+    return rewrite_report(path, j, markdown(m, rows, ratios, eff, notes, quiet), res_dir / "w1_latest.md", no_write)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def add_common_args(ap, w, pack_ranks_help, wait_idle_help, retries_help):
+    """The options run_w1.py and run_w2.py share, in their --help order (--report follows)."""
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats per code and rank count (5)")
     ap.add_argument("--steps", type=int, default=2000, help="timed steps per run (2000)")
     ap.add_argument("--ranks", default="1,2", help="comma-separated MPI rank counts (1,2)")
     ap.add_argument("--small", action="store_true", help="benchmarks.md's 50,653 spheres (47.198 mm cube)")
     ap.add_argument("--skip-peers", action="store_true", help="run rockdem only")
-    ap.add_argument("--pack-ranks", type=int, default=2, help="ranks for the packing genesis (2)")
+    ap.add_argument("--pack-ranks", type=int, default=2, help=pack_ranks_help)
     ap.add_argument("--cache", default=str(HERE / "out" / "w1_cache"), help="packing cache and run folders")
-    ap.add_argument("--results", default=str(HERE / "results"), help="where w1_<date>.json and w1_latest.md go")
+    ap.add_argument("--results", default=str(HERE / "results"), help=f"where {w}_<date>.json and {w}_latest.md go")
     ap.add_argument("--no-write", action="store_true", help="print only, write no results files")
     ap.add_argument("--timeout", type=float, default=900, help="seconds per run before it counts as failed")
-    ap.add_argument("--wait-idle", type=float, default=30,
-                    help="before each run wait up to this many s for other processes to go quiet (0: never)")
+    ap.add_argument("--wait-idle", type=float, default=30, help=wait_idle_help)
     ap.add_argument("--idle-threshold", type=float, default=0.15, help="machine busy share counted as idle (0.15)")
     ap.add_argument("--max-other-load", type=float, default=0.25,
                     help="rerun a run whose other-process CPU share exceeded this (0.25) ...")
-    ap.add_argument("--retries", type=int, default=1, help="... at most this many times (1); the least disturbed counts")
+    ap.add_argument("--retries", type=int, default=1, help=retries_help)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_common_args(ap, "w1", "ranks for the packing genesis (2)",
+                    "before each run wait up to this many s for other processes to go quiet (0: never)",
+                    "... at most this many times (1); the least disturbed counts")
     ap.add_argument("--report", metavar="JSON", help="only re-analyse a results file (with --max-other-load as the "
                     "quiet threshold), rewrite its summary and w1_latest.md")
     a = ap.parse_args()
@@ -465,19 +590,12 @@ def main():
             log(f"warning: {exe} not found, skipping {c}")
             codes.remove(c)
     ranks_list = [int(x) for x in a.ranks.split(",") if x.strip()]
-    global ROCKDEM_RUN
-    cache = Path(a.cache).resolve()
-    cache.mkdir(parents=True, exist_ok=True)
-    # Time one binary throughout: others may rebuild build/rockdem while this runs.
-    sha = hashlib.sha1(ROCKDEM.read_bytes()).hexdigest()
-    ROCKDEM_RUN = cache / f"rockdem-{sha[:12]}"
-    if not ROCKDEM_RUN.exists():
-        shutil.copy2(ROCKDEM, ROCKDEM_RUN)
+    cache, sha, rockdem = snapshot_rockdem(a.cache)
     built = time.ctime(ROCKDEM.stat().st_mtime)
-    if subprocess.run([str(ROCKDEM_RUN), "--version"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
-        ROCKDEM_RUN.unlink()
+    if subprocess.run([str(rockdem), "--version"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
+        rockdem.unlink()
         sys.exit(f"{ROCKDEM} does not run (being rebuilt?): try again")
-    log(f"rockdem: {ROCKDEM} (sha1 {sha[:12]}, built {built}), run as {ROCKDEM_RUN}")
+    log(f"rockdem: {ROCKDEM} (sha1 {sha[:12]}, built {built}), run as {rockdem}")
     side, porosity = SIZES["small" if a.small else "default"]
     ncpu = os.cpu_count() or 1
 
@@ -489,46 +607,23 @@ def main():
 
     results, baselines, discarded = [], [], []
     t_start = time.time()
-    total = a.repeats * len(ranks_list) * len(codes)
-    k = 0
-    for rep in range(a.repeats):
-        for r in ranks_list:
-            order = codes[rep % len(codes):] + codes[:rep % len(codes)]  # rotate the order each repeat
-            for code in order:
-                k += 1
-                attempts = []
-                for attempt in range(1 + max(0, a.retries)):
-                    pre = wait_idle(a.wait_idle, a.idle_threshold) if a.wait_idle > 0 else None
-                    res = one_run(code, r, pack_dir, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu)
-                    res["rep"], res["pre_busy"], res["attempt"] = rep, pre, attempt
-                    attempts.append(res)
-                    if (not res["ok"] or res.get("foreign_cpu_share", 0.0) <= a.max_other_load
-                            or attempt == max(0, a.retries)):
-                        break
-                    log(f"    {code} {r} rank(s) rep {rep}: other processes took "
-                        f"{100 * res['foreign_cpu_share']:.0f} % of the machine, running it again")
-                # Keep the attempt least disturbed by other processes; the others stay in the JSON.
-                ok = [x for x in attempts if x["ok"]]
-                res = min(ok, key=lambda x: x.get("foreign_cpu_share", 0.0)) if ok else attempts[-1]
-                for x in attempts:
-                    if x is not res:
-                        x["discarded"] = True
-                        discarded.append(x)
-                results.append(res)
-                if res["ok"]:
-                    extra = ""
-                    if res.get("v_rms") is not None:
-                        extra = f", v_rms {res['v_rms']:.3g} m/s"
-                    log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
-                        f"{res['seconds']:.2f} s, RSS {sum(res.get('rss_kb', [0])) / 1024:.0f} MiB, "
-                        f"neighs {res.get('neighs')}, rebuilds {res.get('rebuilds')}, atoms {res.get('atoms_end')}"
-                        f"{extra}, other load {100 * res.get('foreign_cpu_share', 0):.0f} %")
-                else:
-                    log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: FAILED rc {res['rc']}, see "
-                        f"{runs_dir / (code + '_r' + str(r) + '_rep' + str(rep)) / 'run.log'}")
-                # The empty-process baseline, same code, same ranks, 1 step on 64 spheres.
-                b = one_run(code, r, tiny_dir, tiny_side, 64, 1, runs_dir, f"base{rep}", 120, ncpu)
-                baselines.append(b)
+    for k, total, rep, r, code in interleaved(a.repeats, ranks_list, codes):
+        res = run_with_retries(a, rep, f"{code} {r} rank(s) rep {rep}", lambda: one_run(
+            code, r, pack_dir, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu), discarded)
+        results.append(res)
+        if res["ok"]:
+            extra = ""
+            if res.get("v_rms") is not None:
+                extra = f", v_rms {res['v_rms']:.3g} m/s"
+            log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
+                f"{res['seconds']:.2f} s, RSS {sum(res.get('rss_kb', [0])) / 1024:.0f} MiB, "
+                f"neighs {res.get('neighs')}, rebuilds {res.get('rebuilds')}, atoms {res.get('atoms_end')}"
+                f"{extra}, other load {100 * res.get('foreign_cpu_share', 0):.0f} %")
+        else:
+            log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: FAILED rc {res['rc']}, see "
+                f"{runs_dir / (code + '_r' + str(r) + '_rep' + str(rep)) / 'run.log'}")
+        # The empty-process baseline, same code, same ranks, 1 step on 64 spheres.
+        baselines.append(one_run(code, r, tiny_dir, tiny_side, 64, 1, runs_dir, f"base{rep}", 120, ncpu))
     elapsed = time.time() - t_start
 
     rows, ratios, eff, notes = analyse(results, baselines, discarded, n, codes, ranks_list, a.max_other_load,
@@ -545,19 +640,9 @@ def main():
     print()
     print(md)
     if not a.no_write:
-        res_dir = Path(a.results)
-        res_dir.mkdir(parents=True, exist_ok=True)
-        stem = f"w1_{now.strftime('%Y-%m-%d')}" + ("_small" if a.small else "")
-        path = res_dir / f"{stem}.json"
-        i = 2
-        while path.exists():
-            path = res_dir / f"{stem}-{i}.json"
-            i += 1
-        path.write_text(json.dumps({"meta": meta, "summary": rows, "ratios": ratios, "efficiency": eff,
-                                    "notes": notes, "runs": results, "discarded_runs": discarded,
-                                    "baselines": baselines}, indent=1) + "\n")
-        (res_dir / "w1_latest.md").write_text(md)
-        log(f"wrote {path} and {res_dir / 'w1_latest.md'}")
+        write_results(a.results, f"w1_{now.strftime('%Y-%m-%d')}" + ("_small" if a.small else ""), "w1_latest.md",
+                      {"meta": meta, "summary": rows, "ratios": ratios, "efficiency": eff, "notes": notes,
+                       "runs": results, "discarded_runs": discarded, "baselines": baselines}, md)
     return 0 if all(x["runs"] for x in rows) else 1
 
 

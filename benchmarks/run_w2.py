@@ -25,8 +25,6 @@ import json
 import math
 import os
 import re
-import shutil
-import statistics
 import sys
 import time
 import tomllib
@@ -34,17 +32,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-import run_w1 as w1  # noqa: E402  (the W1 driver: packing cache, timing wrappers, machine info)
+import run_w1 as w1  # noqa: E402  (the W1 driver: packing cache, timed runs, summaries, results files)
 
 BENCH_TOML = HERE / "w2_bench.toml"
 LAMMPS_IN = HERE / "w2_lammps.in"
 CODES = ("rockdem", "LAMMPS")
 FLOAT = w1.FLOAT
 R0_BIN = 1.0e-7  # LAMMPS bond types: one per 0.1 um of rest length (a harmonic r0 is per type)
-
-
-def log(msg):
-    print(msg, flush=True)
+log = w1.log
 
 
 # ------------------------------------------------------------------------------ the bonds
@@ -155,21 +150,16 @@ def build_cmd(code, pack_dir, data, side, steps, outdir, rockdem):
     return [w1.LMP, "-in", LAMMPS_IN, "-var", "data", data, "-var", "steps", str(steps), "-log", "none"]
 
 
+# bench.json's bond and CPU figures, beside those run_w1.parse_rockdem takes.
+BENCH_JSON_FIELDS = {"cpu_s_loop": "cpu_seconds", "bonds": "bonds_installed", "bonds_end": "bonds_intact",
+                     "broken": "bonds_broken", "skin": "skin", "ke_J": "kinetic_J"}
+
+
 def parse_rockdem(out, outdir, ranks):
-    p = Path(outdir) / "bench.json"
-    if not p.exists():
-        return None
-    j = json.loads(p.read_text())
-    r = {"seconds": j["seconds"], "rate": j["particle_steps_per_s"], "internal_bytes_per_particle": j["bytes_per_particle"],
-         "rebuilds": j.get("rebuilds"), "atoms_end": j["particles"], "cpu_s_loop": j.get("cpu_seconds"),
-         "bonds": j.get("bonds_installed"), "bonds_end": j.get("bonds_intact"), "broken": j.get("bonds_broken"),
-         "skin": j.get("skin"), "ke_J": j.get("kinetic_J")}
-    m = re.search(rf"Neighs:\s+({FLOAT}) ave", out)
-    r["neighs"] = round(float(m.group(1)) * ranks) if m else None
-    m = re.search(r"dangerous builds = (\d+)", out)
-    r["dangerous"] = int(m.group(1)) if m else None
-    m = re.search(rf"critical timestep ({FLOAT}) s", out)
-    r["critical_dt"] = float(m.group(1)) if m else None
+    r = w1.parse_rockdem(out, outdir, ranks, extra=BENCH_JSON_FIELDS)
+    if r is not None:
+        m = re.search(rf"critical timestep ({FLOAT}) s", out)
+        r["critical_dt"] = float(m.group(1)) if m else None
     return r
 
 
@@ -198,104 +188,32 @@ def parse_lammps(out, n, steps):
 
 def one_run(code, ranks, pack_dir, data, side, n, steps, runs_dir, tag, timeout, ncpu, rockdem):
     outdir = runs_dir / f"w2_{code}_r{ranks}_{tag}"
-    if outdir.exists():
-        shutil.rmtree(outdir)
-    outdir.mkdir(parents=True)
-    prefix = outdir / "time"
-    cmd = w1.mpiexec(ranks) + w1.timed(prefix, build_cmd(code, pack_dir, data, side, steps, outdir, rockdem))
-    rc, out, wall, busy = w1.run_cmd([str(c) for c in cmd], outdir, timeout, outdir / "run.log")
-    res = {"code": code, "ranks": ranks, "tag": tag, "rc": rc, "wall_s": round(wall, 3), "ok": False}
-    tf = w1.read_time_files(prefix, ranks)
-    if tf:
-        own = sum(t["user"] + t["sys"] for t in tf)
-        res["rss_kb"] = [t["rss_kb"] for t in tf]
-        res["cpu_s"] = round(own, 3)  # whole processes, set-up included
-        res["foreign_cpu_share"] = round(max(0.0, busy - own) / (wall * ncpu), 3)
-    parsed = parse_rockdem(out, outdir, ranks) if code == "rockdem" else parse_lammps(out, n, steps)
-    if rc != 0 or parsed is None:
-        res["error"] = out[-2000:]
-        return res
-    res.update(parsed)
-    if res.get("cpu_s_loop") is not None:
+    parse = ((lambda out: parse_rockdem(out, outdir, ranks)) if code == "rockdem"
+             else (lambda out: parse_lammps(out, n, steps)))
+    res = w1.timed_run({"code": code, "ranks": ranks, "tag": tag},
+                       build_cmd(code, pack_dir, data, side, steps, outdir, rockdem), outdir, ranks, timeout, ncpu,
+                       parse, cpu_s=True)
+    if res["ok"] and res.get("cpu_s_loop") is not None:
         res["cpu_ms_per_step"] = 1e3 * res["cpu_s_loop"] / steps
-    res["ok"] = True
     return res
-
-
-def run_with_retries(a, code, r, pack_dir, data, side, n, runs_dir, rep, ncpu, rockdem, discarded):
-    """One measurement: rerun (up to --retries) when other processes took too much of the
-    machine; the least disturbed attempt counts, the others stay in the JSON."""
-    attempts = []
-    for attempt in range(1 + max(0, a.retries)):
-        pre = w1.wait_idle(a.wait_idle, a.idle_threshold) if a.wait_idle > 0 else None
-        res = one_run(code, r, pack_dir, data, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu, rockdem)
-        res["rep"], res["pre_busy"], res["attempt"] = rep, pre, attempt
-        attempts.append(res)
-        if not res["ok"] or res.get("foreign_cpu_share", 0.0) <= a.max_other_load or attempt == max(0, a.retries):
-            break
-        log(f"    {code} {r} rank(s) rep {rep}: other processes took {100 * res['foreign_cpu_share']:.0f} % "
-            f"of the machine, running it again")
-    ok = [x for x in attempts if x["ok"]]
-    best = min(ok, key=lambda x: x.get("foreign_cpu_share", 0.0)) if ok else attempts[-1]
-    for x in attempts:
-        if x is not best:
-            x["discarded"] = True
-            discarded.append(x)
-    return best
 
 
 # ---------------------------------------------------------------------------------- report
 
-def med(xs):
-    xs = [x for x in xs if x is not None]
-    return statistics.median(xs) if xs else None
+# The figures of a summary row, in their order (run_w1.summary_rows computes them).
+W2_FIELDS = ("median", "min", "max", "per_core", "quiet_runs", "quiet_median", "rss_kb", "baseline_kb",
+             "bytes_per_particle", "internal_bytes_per_particle", "cpu_ms_per_step", "bonds", "broken", "neighs",
+             "rebuilds", "dangerous", "atoms_end", "ke_J", "foreign_cpu_share")
+
+
+def cpu_ratio(a, b):
+    """CPU time per step, LAMMPS / rockdem."""
+    return {"cpu_ratio": b["cpu_ms_per_step"] / a["cpu_ms_per_step"]
+            if a.get("cpu_ms_per_step") and b.get("cpu_ms_per_step") else None}
 
 
 def summarize(results, baselines, n, codes, ranks_list, quiet):
-    rows = []
-    for code in codes:
-        for r in ranks_list:
-            rs = [x for x in results if x["code"] == code and x["ranks"] == r and x["ok"]]
-            row = {"code": code, "ranks": r, "runs": len(rs),
-                   "failed": len([x for x in results if x["code"] == code and x["ranks"] == r and not x["ok"]])}
-            if rs:
-                rates = [x["rate"] for x in rs]
-                base = med([sum(b["rss_kb"]) for b in baselines if b["code"] == code and b["ranks"] == r and b.get("rss_kb")])
-                rss = med([sum(x["rss_kb"]) for x in rs if x.get("rss_kb")])
-                qs = [x["rate"] for x in rs if x.get("foreign_cpu_share", 1.0) <= quiet]
-                row.update(median=med(rates), min=min(rates), max=max(rates), per_core=med(rates) / r,
-                           quiet_runs=len(qs), quiet_median=med(qs), rss_kb=rss, baseline_kb=base,
-                           bytes_per_particle=(rss - base) * 1024.0 / n if rss is not None and base is not None else None,
-                           internal_bytes_per_particle=med([x.get("internal_bytes_per_particle") for x in rs]),
-                           cpu_ms_per_step=med([x.get("cpu_ms_per_step") for x in rs]),
-                           bonds=sorted({x.get("bonds") for x in rs if x.get("bonds") is not None}),
-                           broken=sorted({x.get("broken") for x in rs if x.get("broken") is not None}),
-                           neighs=med([x.get("neighs") for x in rs]),
-                           rebuilds=sorted({x.get("rebuilds") for x in rs if x.get("rebuilds") is not None}),
-                           dangerous=sorted({x.get("dangerous") for x in rs if x.get("dangerous") is not None}),
-                           atoms_end=sorted({x.get("atoms_end") for x in rs}),
-                           ke_J=med([x.get("ke_J") for x in rs]),
-                           foreign_cpu_share=med([x.get("foreign_cpu_share") for x in rs]))
-            rows.append(row)
-    by = {(x["code"], x["ranks"]): x for x in rows}
-    ratios, eff = [], []
-    for r in ranks_list:
-        a, b = by.get(("rockdem", r), {}), by.get(("LAMMPS", r), {})
-        if a.get("median") and b.get("median"):
-            q = a["quiet_median"] / b["quiet_median"] if a.get("quiet_median") and b.get("quiet_median") else None
-            c = b["cpu_ms_per_step"] / a["cpu_ms_per_step"] if a.get("cpu_ms_per_step") and b.get("cpu_ms_per_step") else None
-            ratios.append({"ranks": r, "vs": "LAMMPS", "ratio": a["median"] / b["median"], "quiet_ratio": q,
-                           "cpu_ratio": c})
-    for code in codes:
-        one = by.get((code, 1), {})
-        for r in ranks_list:
-            m = by.get((code, r), {})
-            if r > 1 and one.get("median") and m.get("median"):
-                q = (m["quiet_median"] / (r * one["quiet_median"])
-                     if one.get("quiet_median") and m.get("quiet_median") else None)
-                eff.append({"code": code, "ranks": r, "efficiency": m["median"] / (r * one["median"]),
-                            "quiet_efficiency": q})
-    return rows, ratios, eff
+    return w1.summarize(results, baselines, n, codes, ranks_list, quiet, fields=W2_FIELDS, ratio_extra=cpu_ratio)
 
 
 def check_notes(rows, n, expected_bonds, discarded, quiet, elapsed):
@@ -309,19 +227,12 @@ def check_notes(rows, n, expected_bonds, discarded, quiet, elapsed):
             notes.append(f"{x['code']} {x['ranks']} ranks: bonds {x['bonds']} != {expected_bonds:,} expected")
         if any(b for b in x["broken"]):
             notes.append(f"{x['code']} {x['ranks']} ranks: bonds broke during the timed steps: {x['broken']}")
-        if x["atoms_end"] != [n]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: atoms at the end {x['atoms_end']} != {n} (lost atoms)")
-        if any(d for d in x["dangerous"]):
-            notes.append(f"{x['code']} {x['ranks']} ranks: dangerous neighbour builds {x['dangerous']}")
-        if x["failed"]:
-            notes.append(f"{x['code']} {x['ranks']} ranks: {x['failed']} failed run(s)")
+        notes += w1.row_notes(x, n)
     ke = ", ".join(f"{x['code']} {x['ranks']} rank(s) {x['ke_J']:.4g} J" for x in rows if x.get("ke_J") is not None)
     if ke:
         # Same packing, same contacts and load: the same order, not the same value (the bond laws differ).
         notes.append(f"kinetic energy (translation + rotation) after the timed steps: {ke}")
-    if discarded:
-        notes.append(f"{len(discarded)} run(s) disturbed by other processes (> {100 * quiet:.0f} % of the machine) "
-                     f"were run again; the least disturbed attempt counts")
+    notes += w1.retry_notes(discarded, quiet)
     notes.append("LAMMPS's bonds are central harmonic springs (no shear, twisting or bending, no break test): "
                  "less work per bond than rockdem's PFC parallel bond")
     notes.append(f"wall time of the whole comparison {elapsed / 60:.1f} min")
@@ -354,20 +265,12 @@ def markdown(meta, rows, ratios, eff, notes, quiet):
                  f"{','.join(str(v) for v in x['rebuilds'])} | {f(100 * fc if fc is not None else None, '.0f')} % |")
     L.append("")
     if ratios:
-        L.append("| ranks | rockdem / LAMMPS | ratio of medians | ratio of quiet medians | CPU time per step, LAMMPS / rockdem |")
-        L.append("|---|---|---|---|---|")
-        for x in ratios:
-            L.append(f"| {x['ranks']} | rockdem / {x['vs']} | {x['ratio']:.2f} | {f(x.get('quiet_ratio'), '.2f')} | "
-                     f"{f(x.get('cpu_ratio'), '.2f')} |")
-        L.append("")
+        L += w1.md_table(["ranks", "rockdem / LAMMPS", "ratio of medians", "ratio of quiet medians",
+                          "CPU time per step, LAMMPS / rockdem"],
+                         [[x["ranks"], f"rockdem / {x['vs']}", f"{x['ratio']:.2f}", f(x.get("quiet_ratio"), ".2f"),
+                           f(x.get("cpu_ratio"), ".2f")] for x in ratios])
     if eff:
-        L.append("| code | ranks | parallel efficiency median(P) / (P median(1)) | same from quiet medians |")
-        L.append("|---|---|---|---|")
-        for x in eff:
-            qe = x.get("quiet_efficiency")
-            L.append(f"| {x['code']} | {x['ranks']} | {100 * x['efficiency']:.0f} % | "
-                     f"{f(100 * qe if qe else None, '.0f')}{' %' if qe else ''} |")
-        L.append("")
+        L += w1.efficiency_table(eff)
     L.append("CPU ms/step: CPU time of the stepping loop summed over the ranks, per step (rockdem: its process CPU "
              "clock around the loop; LAMMPS: loop time x its '% CPU use'); less sensitive to other jobs than the "
              "rate, but MPI's busy waiting counts. B/particle: sum over ranks of the peak RSS (GNU time %M) minus the "
@@ -386,32 +289,15 @@ def report(path, quiet, res_dir, no_write):
     notes = check_notes(rows, m["particles"], m["bond_info"]["bonds"], j.get("discarded_runs", []), quiet,
                         m["elapsed_s"])
     m["quiet_threshold"] = quiet
-    md = markdown(m, rows, ratios, eff, notes, quiet)
-    print(md)
-    if not no_write:
-        j.update(meta=m, summary=rows, ratios=ratios, efficiency=eff, notes=notes)
-        path.write_text(json.dumps(j, indent=1) + "\n")
-        (res_dir / "w2_latest.md").write_text(md)
-    return 0
+    j.update(meta=m, summary=rows, ratios=ratios, efficiency=eff, notes=notes)
+    return w1.rewrite_report(path, j, markdown(m, rows, ratios, eff, notes, quiet), res_dir / "w2_latest.md", no_write,
+                             say=False)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats per code and rank count (5)")
-    ap.add_argument("--steps", type=int, default=2000, help="timed steps per run (2000)")
-    ap.add_argument("--ranks", default="1,2", help="comma-separated MPI rank counts (1,2)")
-    ap.add_argument("--small", action="store_true", help="benchmarks.md's 50,653 spheres (47.198 mm cube)")
-    ap.add_argument("--skip-peers", action="store_true", help="run rockdem only")
-    ap.add_argument("--pack-ranks", type=int, default=2, help="ranks for the packing genesis if not cached (2)")
-    ap.add_argument("--cache", default=str(HERE / "out" / "w1_cache"), help="packing cache and run folders")
-    ap.add_argument("--results", default=str(HERE / "results"), help="where w2_<date>.json and w2_latest.md go")
-    ap.add_argument("--no-write", action="store_true", help="print only, write no results files")
-    ap.add_argument("--timeout", type=float, default=900, help="seconds per run before it counts as failed")
-    ap.add_argument("--wait-idle", type=float, default=30, help="wait up to this many s for a quiet machine (0: never)")
-    ap.add_argument("--idle-threshold", type=float, default=0.15, help="machine busy share counted as idle (0.15)")
-    ap.add_argument("--max-other-load", type=float, default=0.25, help="rerun a run whose other-process CPU share "
-                    "exceeded this (0.25) ...")
-    ap.add_argument("--retries", type=int, default=1, help="... at most this many times (1)")
+    w1.add_common_args(ap, "w2", "ranks for the packing genesis if not cached (2)",
+                       "wait up to this many s for a quiet machine (0: never)", "... at most this many times (1)")
     ap.add_argument("--report", metavar="JSON", help="only re-analyse a results file and rewrite w2_latest.md")
     a = ap.parse_args()
     if a.report:
@@ -424,14 +310,7 @@ def main():
     if "LAMMPS" in codes and not Path(w1.LMP).exists():
         log(f"warning: {w1.LMP} not found, skipping LAMMPS")
         codes.remove("LAMMPS")
-    cache = Path(a.cache).resolve()
-    cache.mkdir(parents=True, exist_ok=True)
-    # Time one binary throughout, as run_w1.py does: others may rebuild build/rockdem meanwhile.
-    sha = hashlib.sha1(w1.ROCKDEM.read_bytes()).hexdigest()
-    rockdem = cache / f"rockdem-{sha[:12]}"
-    if not rockdem.exists():
-        shutil.copy2(w1.ROCKDEM, rockdem)
-    w1.ROCKDEM_RUN = rockdem
+    cache, sha, rockdem = w1.snapshot_rockdem(a.cache)  # one binary throughout, as run_w1.py
     ranks_list = [int(x) for x in a.ranks.split(",") if x.strip()]
     side, porosity = w1.SIZES["small" if a.small else "default"]
     pack_dir, pinfo = w1.make_packing(cache, side, porosity, a.pack_ranks, a.timeout)
@@ -449,25 +328,21 @@ def main():
 
     results, baselines, discarded = [], [], []
     t0 = time.time()
-    k, total = 0, a.repeats * len(ranks_list) * len(codes)
-    for rep in range(a.repeats):
-        for r in ranks_list:
-            order = codes[rep % len(codes):] + codes[:rep % len(codes)]  # rotate the order each repeat
-            for code in order:
-                k += 1
-                res = run_with_retries(a, code, r, pack_dir, data, side, n, runs_dir, rep, ncpu, rockdem, discarded)
-                results.append(res)
-                if res["ok"]:
-                    log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
-                        f"{res['seconds']:.2f} s, CPU {w1.fmt(res.get('cpu_ms_per_step'), '.2f')} ms/step, RSS "
-                        f"{sum(res.get('rss_kb', [0])) / 1024:.0f} MiB, bonds {res.get('bonds')} (broken "
-                        f"{res.get('broken')}), neighs {res.get('neighs')}, rebuilds {res.get('rebuilds')}, atoms "
-                        f"{res.get('atoms_end')}, other load {100 * res.get('foreign_cpu_share', 0):.0f} %")
-                else:
-                    log(f"[{k}/{total}] {code} {r} rank(s) rep {rep}: FAILED rc {res['rc']}\n{res.get('error', '')}")
-                # The empty-process baseline: same code, same ranks, 1 step on 64 (unbonded) spheres.
-                baselines.append(one_run(code, r, tiny_dir, tiny_data, tiny_side, 64, 1, runs_dir, f"base{rep}", 120,
-                                         ncpu, rockdem))
+    for k, total, rep, r, code in w1.interleaved(a.repeats, ranks_list, codes):
+        res = w1.run_with_retries(a, rep, f"{code} {r} rank(s) rep {rep}", lambda: one_run(
+            code, r, pack_dir, data, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu, rockdem), discarded)
+        results.append(res)
+        if res["ok"]:
+            log(f"[{k}/{total}] {code:8s} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
+                f"{res['seconds']:.2f} s, CPU {w1.fmt(res.get('cpu_ms_per_step'), '.2f')} ms/step, RSS "
+                f"{sum(res.get('rss_kb', [0])) / 1024:.0f} MiB, bonds {res.get('bonds')} (broken "
+                f"{res.get('broken')}), neighs {res.get('neighs')}, rebuilds {res.get('rebuilds')}, atoms "
+                f"{res.get('atoms_end')}, other load {100 * res.get('foreign_cpu_share', 0):.0f} %")
+        else:
+            log(f"[{k}/{total}] {code} {r} rank(s) rep {rep}: FAILED rc {res['rc']}\n{res.get('error', '')}")
+        # The empty-process baseline: same code, same ranks, 1 step on 64 (unbonded) spheres.
+        baselines.append(one_run(code, r, tiny_dir, tiny_data, tiny_side, 64, 1, runs_dir, f"base{rep}", 120,
+                                 ncpu, rockdem))
     elapsed = time.time() - t0
     rows, ratios, eff = summarize(results, baselines, n, codes, ranks_list, a.max_other_load)
     notes = check_notes(rows, n, binfo["bonds"], discarded, a.max_other_load, elapsed)
@@ -481,17 +356,9 @@ def main():
     print()
     print(md)
     if not a.no_write:
-        res_dir = Path(a.results)
-        res_dir.mkdir(parents=True, exist_ok=True)
-        stem = f"w2_{now.strftime('%Y-%m-%d')}" + ("_small" if a.small else "")
-        path, i = res_dir / f"{stem}.json", 2
-        while path.exists():
-            path, i = res_dir / f"{stem}-{i}.json", i + 1
-        path.write_text(json.dumps({"meta": meta, "summary": rows, "ratios": ratios, "efficiency": eff, "notes": notes,
-                                    "runs": results, "discarded_runs": discarded, "baselines": baselines},
-                                   indent=1) + "\n")
-        (res_dir / "w2_latest.md").write_text(md)
-        log(f"wrote {path} and {res_dir / 'w2_latest.md'}")
+        w1.write_results(a.results, f"w2_{now.strftime('%Y-%m-%d')}" + ("_small" if a.small else ""), "w2_latest.md",
+                         {"meta": meta, "summary": rows, "ratios": ratios, "efficiency": eff, "notes": notes,
+                          "runs": results, "discarded_runs": discarded, "baselines": baselines}, md)
     return 0 if all(x["runs"] for x in rows) else 1
 
 

@@ -28,12 +28,8 @@ Standard library only; builds nothing (expects build/rockdem). Never part of the
 """
 import argparse
 import datetime
-import hashlib
 import json
 import re
-import shutil
-import statistics
-import subprocess
 import sys
 import os
 import time
@@ -41,7 +37,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-import run_w1 as w1  # noqa: E402  (the W1 driver: packing cache, timing wrappers, machine info)
+import run_w1 as w1  # noqa: E402  (the W1 driver: packing cache, timed runs, results files, machine info)
 
 W3_LIGGGHTS_IN = HERE / "w3_liggghts.in"
 CASES = (("rockdem", "W1"), ("rockdem", "W3"), ("rockdem", "W3p"), ("LIGGGHTS", "W1"), ("LIGGGHTS", "W3"))
@@ -106,31 +102,12 @@ def parse(code, wl, out, outdir, n, steps):
 
 def one_run(code, wl, ranks, pack_dir, side, n, steps, runs_dir, tag, timeout, ncpu, rockdem):
     outdir = runs_dir / f"w3_{code}_{wl}_r{ranks}_{tag}"
-    if outdir.exists():
-        shutil.rmtree(outdir)
-    outdir.mkdir(parents=True)
-    prefix = outdir / "time"
-    cmd = w1.mpiexec(ranks) + w1.timed(prefix, build_cmd(code, wl, pack_dir, side, steps, outdir, rockdem))
-    rc, out, wall, busy = w1.run_cmd([str(c) for c in cmd], outdir, timeout, outdir / "run.log")
-    res = {"code": code, "workload": wl, "ranks": ranks, "tag": tag, "rc": rc, "wall_s": round(wall, 3), "ok": False}
-    tf = w1.read_time_files(prefix, ranks)
-    if tf:
-        own = sum(t["user"] + t["sys"] for t in tf)
-        res["rss_kb"] = [t["rss_kb"] for t in tf]
-        res["cpu_s"] = round(own, 3)  # user + sys over the ranks (less sensitive to time-slicing)
-        res["foreign_cpu_share"] = round(max(0.0, busy - own) / (wall * ncpu), 3)
-    parsed = parse(code, wl, out, outdir, n, steps)
-    if rc != 0 or parsed is None:
-        res["error"] = out[-2000:]
-        return res
-    res.update(parsed)
-    res["ok"] = True
-    return res
+    return w1.timed_run({"code": code, "workload": wl, "ranks": ranks, "tag": tag},
+                        build_cmd(code, wl, pack_dir, side, steps, outdir, rockdem), outdir, ranks, timeout, ncpu,
+                        lambda out: parse(code, wl, out, outdir, n, steps), cpu_s=True)
 
 
-def med(xs):
-    xs = [x for x in xs if x is not None]
-    return statistics.median(xs) if xs else None
+med = w1.med
 
 
 def summarize(results, ranks_list, quiet=0.25):
@@ -194,20 +171,15 @@ def markdown(meta, rows, costs, ratios):
                  f"{f(100 * x['foreign_cpu_share'] if x.get('foreign_cpu_share') is not None else None, '.0f')} % |")
     L.append("")
     if costs:
-        L.append("| code | ranks | cost of conduction t(W3)/t(W1) - 1 | same from quiet runs | same from CPU time | "
-                 "paired in one process (W3p) |")
-        L.append("|---|---|---|---|---|---|")
         pct = lambda v: f(100 * v if v is not None else None, "+.1f") + " %"  # noqa: E731
-        for c in costs:
-            L.append(f"| {c['code']} | {c['ranks']} | {pct(c['conduction_cost'])} | {pct(c.get('quiet_conduction_cost'))} | "
-                     f"{pct(c.get('cpu_conduction_cost'))} | {pct(c.get('paired_cost'))} |")
-        L.append("")
+        L += w1.md_table(["code", "ranks", "cost of conduction t(W3)/t(W1) - 1", "same from quiet runs",
+                          "same from CPU time", "paired in one process (W3p)"],
+                         [[c["code"], c["ranks"], pct(c["conduction_cost"]), pct(c.get("quiet_conduction_cost")),
+                           pct(c.get("cpu_conduction_cost")), pct(c.get("paired_cost"))] for c in costs])
     if ratios:
-        L.append("| workload | ranks | rockdem / LIGGGHTS | from quiet runs |")
-        L.append("|---|---|---|---|")
-        for x in ratios:
-            L.append(f"| {x['workload']} | {x['ranks']} | {x['ratio']:.2f} | {f(x.get('quiet_ratio'), '.2f')} |")
-        L.append("")
+        L += w1.md_table(["workload", "ranks", "rockdem / LIGGGHTS", "from quiet runs"],
+                         [[x["workload"], x["ranks"], f"{x['ratio']:.2f}", f(x.get("quiet_ratio"), ".2f")]
+                          for x in ratios])
     L.append("Quiet: only the runs in which other processes used at most 25 % of the machine. "
              "Heat phase %: rockdem's own timing table (pipe powers and temperature update; the heat's reverse "
              "sum rides on the force reverse, counted under Comm). Mean T: the heat content is conserved by both "
@@ -236,22 +208,12 @@ def main():
     if a.report:
         j = json.loads(Path(a.report).read_text())
         rows, costs, ratios = summarize(j["runs"], j["meta"]["ranks"])
-        md = markdown(j["meta"], rows, costs, ratios)
-        print(md)
-        if not a.no_write:
-            j.update(summary=rows, conduction_cost=costs, ratios=ratios)
-            Path(a.report).write_text(json.dumps(j, indent=1) + "\n")
-            (Path(a.results) / "w3_latest.md").write_text(md)
-        return 0
+        j.update(summary=rows, conduction_cost=costs, ratios=ratios)
+        return w1.rewrite_report(Path(a.report), j, markdown(j["meta"], rows, costs, ratios),
+                                 Path(a.results) / "w3_latest.md", a.no_write, say=False)
     if not w1.ROCKDEM.exists():
         sys.exit(f"{w1.ROCKDEM} not found: build it first")
-    cache = Path(a.cache).resolve()
-    cache.mkdir(parents=True, exist_ok=True)
-    sha = hashlib.sha1(w1.ROCKDEM.read_bytes()).hexdigest()
-    rockdem = cache / f"rockdem-{sha[:12]}"  # time one binary throughout, as run_w1.py does
-    if not rockdem.exists():
-        shutil.copy2(w1.ROCKDEM, rockdem)
-    w1.ROCKDEM_RUN = rockdem
+    cache, sha, rockdem = w1.snapshot_rockdem(a.cache)  # one binary throughout, as run_w1.py
     ranks_list = [int(x) for x in a.ranks.split(",") if x.strip()]
     global CASES
     if a.skip_peers or not Path(w1.LIGGGHTS).exists():
@@ -270,23 +232,18 @@ def main():
     ncpu = os.cpu_count() or 1
     results = []
     t0 = time.time()
-    k, total = 0, a.repeats * len(ranks_list) * len(CASES)
-    for rep in range(a.repeats):
-        for r in ranks_list:
-            order = list(CASES[rep % len(CASES):] + CASES[:rep % len(CASES)])
-            for code, wl in order:
-                k += 1
-                if a.wait_idle > 0:
-                    w1.wait_idle(a.wait_idle, a.idle_threshold)
-                res = one_run(code, wl, r, pack_dir, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu, rockdem)
-                res["rep"] = rep
-                results.append(res)
-                if res["ok"]:
-                    w1.log(f"[{k}/{total}] {code:8s} {wl} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
-                           f"{res['seconds']:.3f} s, mean T end {res.get('T_mean_end')}, other load "
-                           f"{100 * res.get('foreign_cpu_share', 0):.0f} %")
-                else:
-                    w1.log(f"[{k}/{total}] {code} {wl} {r} rank(s) rep {rep}: FAILED rc {res['rc']}\n{res.get('error', '')}")
+    for k, total, rep, r, (code, wl) in w1.interleaved(a.repeats, ranks_list, CASES):
+        if a.wait_idle > 0:
+            w1.wait_idle(a.wait_idle, a.idle_threshold)
+        res = one_run(code, wl, r, pack_dir, side, n, a.steps, runs_dir, f"rep{rep}", a.timeout, ncpu, rockdem)
+        res["rep"] = rep
+        results.append(res)
+        if res["ok"]:
+            w1.log(f"[{k}/{total}] {code:8s} {wl} {r} rank(s) rep {rep}: {res['rate'] / 1e6:7.3f} M p-steps/s, "
+                   f"{res['seconds']:.3f} s, mean T end {res.get('T_mean_end')}, other load "
+                   f"{100 * res.get('foreign_cpu_share', 0):.0f} %")
+        else:
+            w1.log(f"[{k}/{total}] {code} {wl} {r} rank(s) rep {rep}: FAILED rc {res['rc']}\n{res.get('error', '')}")
     rows, costs, ratios = summarize(results, ranks_list)
     now = datetime.datetime.now()
     meta = {"date": now.strftime("%Y-%m-%d %H:%M"), "particles": n, "steps": a.steps, "repeats": a.repeats,
@@ -296,17 +253,9 @@ def main():
     print()
     print(md)
     if not a.no_write and not a.tiny:
-        res_dir = Path(a.results)
-        res_dir.mkdir(parents=True, exist_ok=True)
-        path = res_dir / f"w3_{now.strftime('%Y-%m-%d')}"
-        i, p = 2, path.with_suffix(".json")
-        while p.exists():
-            p = res_dir / f"{path.name}-{i}.json"
-            i += 1
-        p.write_text(json.dumps({"meta": meta, "summary": rows, "conduction_cost": costs, "ratios": ratios,
-                                 "runs": results}, indent=1) + "\n")
-        (res_dir / "w3_latest.md").write_text(md)
-        w1.log(f"wrote {p} and {res_dir / 'w3_latest.md'}")
+        w1.write_results(a.results, f"w3_{now.strftime('%Y-%m-%d')}", "w3_latest.md",
+                         {"meta": meta, "summary": rows, "conduction_cost": costs, "ratios": ratios, "runs": results},
+                         md)
     return 0 if all(x["runs"] for x in rows) else 1
 
 
