@@ -7,6 +7,7 @@
 // pattern of test_engine_mpi.cpp): the first k world ranks build the same packing.
 #include <catch2/catch.hpp>
 
+#include "jittered_lattice.hpp"
 #include "sub_comm.hpp"
 
 #include <algorithm>
@@ -49,22 +50,11 @@ EngineSettings bond_settings() {
   return s;
 }
 
-// Jittered cubic lattice, radii 0.48-0.53 a: about half the axis neighbours touch. Every
-// rank adds gid % size == rank; particles start at rest.
+// The shared jittered lattice (jittered_lattice.hpp); particles start at rest.
 void fill_lattice(Engine& e) {
-  const Comm& c = e.comm();
-  const double a = kSpacing;
-  long g = 0;
-  for (int k = 0; k < kNSide; ++k)
-    for (int j = 0; j < kNSide; ++j)
-      for (int i = 0; i < kNSide; ++i, ++g) {
-        if (g % c.size != c.rank) continue;
-        const auto u = static_cast<std::uint64_t>(g);
-        const Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                       0.05 * a * Vec3(rng::uniform(7, u, 1) - 0.5, rng::uniform(7, u, 2) - 0.5, rng::uniform(7, u, 3) - 0.5);
-        const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(7, u, 4));
-        e.particles().add_owned(g, x, r, 2650.0);
-      }
+  rockdem_test::for_each_lattice_site(e.comm(), kNSide, kSpacing, [&](long g, const Vec3& x, double r, int) {
+    e.particles().add_owned(g, x, r, 2650.0);
+  });
 }
 
 BondParams study_params() {

@@ -8,6 +8,7 @@
 // test_bond_ranks.cpp).
 #include <catch2/catch.hpp>
 
+#include "jittered_lattice.hpp"
 #include "sub_comm.hpp"
 
 #include <algorithm>
@@ -47,25 +48,14 @@ EngineSettings heat_settings() {
   return s;
 }
 
-// Jittered cubic lattice, radii 0.48-0.53 a: about half the axis neighbours touch. Every
-// rank adds gid % size == rank. The bottom layer rests on a hot wall (z = 0); temperatures
-// start at 300 K with a gid-seeded spread of +-5 K.
+// The shared jittered lattice (jittered_lattice.hpp). The bottom layer rests on a hot wall
+// (z = 0); temperatures start at 300 K with a gid-seeded spread of +-5 K.
 void build(Engine& e) {
-  const Comm& c = e.comm();
-  const double a = kSpacing;
-  long g = 0;
-  for (int k = 0; k < kNSide; ++k)
-    for (int j = 0; j < kNSide; ++j)
-      for (int i = 0; i < kNSide; ++i, ++g) {
-        if (g % c.size != c.rank) continue;
-        const auto u = static_cast<std::uint64_t>(g);
-        Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                 0.05 * a * Vec3(rng::uniform(7, u, 1) - 0.5, rng::uniform(7, u, 2) - 0.5, rng::uniform(7, u, 3) - 0.5);
-        const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(7, u, 4));
-        if (k == 0) x.z() = 0.999 * r;  // touching the bottom wall
-        const std::size_t q = e.particles().add_owned(g, x, r, 2650.0);
-        e.particles().temp[q] = 300.0 + 10.0 * (rng::uniform(7, u, 5) - 0.5);
-      }
+  rockdem_test::for_each_lattice_site(e.comm(), kNSide, kSpacing, [&](long g, Vec3 x, double r, int k) {
+    if (k == 0) x.z() = 0.999 * r;  // touching the bottom wall
+    const std::size_t q = e.particles().add_owned(g, x, r, 2650.0);
+    e.particles().temp[q] = 300.0 + 10.0 * (rng::uniform(7, static_cast<std::uint64_t>(g), 5) - 0.5);
+  });
   e.walls().push_back(Wall::make("bottom", PlaneWall{Vec3::Zero(), Vec3::UnitZ(), Vec3::Zero()}, 0.0));
   e.walls()[0].temperature = 873.15;
 }
