@@ -22,12 +22,12 @@ struct BondRealField {
   double BondState::*member;
 };
 
-inline constexpr std::array<BondVec3Field, 3> kBondVec3Fields{{
+inline constexpr std::array<BondVec3Field, 2> kBondVec3Fields{{
     {"shear_force", &BondState::fs},
-    {"twist_moment", &BondState::mt},
     {"bend_moment", &BondState::mb},
 }};
-inline constexpr std::array<BondRealField, 6> kBondRealFields{{
+inline constexpr std::array<BondRealField, 7> kBondRealFields{{
+    {"twist_moment", &BondState::mt},
     {"normal_force", &BondState::fn},
     {"radius", &BondState::radius},
     {"kn", &BondState::kn},
@@ -39,7 +39,7 @@ inline constexpr std::array<BondRealField, 6> kBondRealFields{{
 inline constexpr const char* kBondStatusField = "status";
 
 // Fails when a member is added, so that it gets its entry above (and a new layout version).
-static_assert(sizeof(BondState) == 3 * sizeof(Vec3) + 6 * sizeof(double) + 8,
+static_assert(sizeof(BondState) == 2 * sizeof(Vec3) + 7 * sizeof(double) + 8,
               "BondState changed: update core/bond_state_fields.hpp and bump kCheckpointLayoutVersion");
 
 // Number of doubles append_bond_state writes.

@@ -27,11 +27,12 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
         continue;
       }
       const double dist = std::sqrt(dist2);
-      const Vec3 n = d * (1.0 / dist);
+      const double inv_dist = 1.0 / dist;
+      const Vec3 n = d * inv_dist;
       if (pipe_inv_eta > 0.0) {
         // G = 1/(eta d) from the reciprocal of d already taken for n (the same expression as
         // core/thermal.cpp, so both give the same bits).
-        const double q = (p.temp[i] - p.temp[j]) * (pipe_inv_eta * (1.0 / dist));  // i -> j [W]
+        const double q = (p.temp[i] - p.temp[j]) * (pipe_inv_eta * inv_dist);  // i -> j [W]
         p.heat[i] -= q;
         p.heat[j] += q;
       }
@@ -59,18 +60,23 @@ ContactTally compute_pair_forces(ParticleStore& p, PairList& pl, const LinearCon
       }
       if (bi >= 0) {
         BondState& b = pl.bonds[bi];
-        // Normal increment = the exact change of the centre distance over the step (positions
-        // a step ago are x - v dt in the leapfrog scheme). Projecting v_rel dt on the new
-        // normal instead would add |dx_t|^2 / (2d) of spurious stretch per step whenever the
-        // pair moves sideways or rotates rigidly.
-        const double dist_prev = (d - (p.v[j] - p.v[i]) * dt).norm();
+        // Normal increment = the change of the centre distance over the step (positions a
+        // step ago are x - v dt in the leapfrog scheme). Projecting v_rel dt on the new normal
+        // alone would add |u_t|^2 / (2d) of spurious stretch per step whenever the pair moves
+        // sideways or rotates rigidly. With u = (v_j - v_i) dt and un = u.n,
+        //   d - |d - u| = un - |u_t|^2 / (2d) (1 + un/d) + O(|u|^4 / d^3),
+        // exact to ~1e-24 m per step here (|u| ~ 1e-9 m, d ~ 1e-3 m) without a square root.
+        const Vec3 u = (p.v[j] - p.v[i]) * dt;
+        const double un = u.dot(n);
+        const double ut2 = u.squaredNorm() - un * un;
+        const double dn = un - 0.5 * ut2 * inv_dist * (1.0 + un * inv_dist);
         Vec3 dd = vrel * dt;
-        dd += ((dist - dist_prev) - dd.dot(n)) * n;
+        dd += (dn - dd.dot(n)) * n;
         const BondStatus st = update_bond(b, n, dd, (p.w[j] - p.w[i]) * dt, twist, bond_law.mcf, bond_law.tan_phi,
                                           tf.bond_stiffness, tf.bond_strength);
         if (st == BondStatus::kIntact) {
           fc += b.fn * n + b.fs;
-          const Vec3 m = b.mt + b.mb;
+          const Vec3 m = b.mt * n + b.mb;
           p.t[j] += m;
           p.t[i] -= m;
           ++tally.bonds;

@@ -19,8 +19,9 @@
 //   /contacts/shear_force  M x 3, /contacts/normal_force M      (ContactState)
 //   /bonds/count           N uint32: intact bonds owned by particle k (the lower gid)
 //   /bonds/partner         B int64: the higher-gid end
-//   /bonds/shear_force, twist_moment, bend_moment (B x 3), normal_force, radius, kn, ks,
-//          tensile_strength, cohesion (B), status (B uint8)           (BondState)
+//   /bonds/shear_force, bend_moment (B x 3), twist_moment (about the normal from the
+//          lower to the higher gid), normal_force, radius, kn, ks, tensile_strength,
+//          cohesion (B), status (B uint8)                               (BondState)
 //   /walls/name, shape (0 plane, 1 cylinder), point, direction, velocity, radius,
 //          radial_velocity, fric, force, normal_force, contacts, stiffness_sum,
 //          temperature (NaN = none), heat_flow, moved_since_build    one row per wall, in order
@@ -52,7 +53,8 @@
 namespace rockdem {
 
 // Bump whenever a dataset is added, removed, renamed or changes meaning or type.
-inline constexpr int kCheckpointLayoutVersion = 1;
+// 2: /bonds/twist_moment is the scalar moment about the normal (was B x 3 along it).
+inline constexpr int kCheckpointLayoutVersion = 2;
 
 // A checkpoint that cannot be used: bad input, exit code 2 (a ConfigError for main.cpp).
 class CheckpointError : public ConfigError {

@@ -140,8 +140,8 @@ std::vector<double> gather_state(const Engine& e) {
     if (h.bond_offset.size() == h.offset.size())
       for (std::uint32_t k = h.bond_offset[i]; k < h.bond_offset[i + 1]; ++k) {
         const BondState& b = h.bonds[k].state;
-        bonds.push_back({std::bit_cast<double>(h.bonds[k].partner), b.fs.x(), b.fs.y(), b.fs.z(), b.mt.x(), b.mt.y(),
-                         b.mt.z(), b.mb.x(), b.mb.y(), b.mb.z(), b.fn, b.radius, b.kn, b.ks, b.ten, b.coh,
+        bonds.push_back({std::bit_cast<double>(h.bonds[k].partner), b.fs.x(), b.fs.y(), b.fs.z(), b.mt, b.mb.x(), b.mb.y(),
+                         b.mb.z(), b.fn, b.radius, b.kn, b.ks, b.ten, b.coh,
                          static_cast<double>(b.status)});
       }
     std::sort(bonds.begin(), bonds.end(), [](const auto& x, const auto& y) {
@@ -433,7 +433,7 @@ TEST_CASE("damaged, foreign and mismatched checkpoints are refused with the file
   INFO(e_flip);
   CHECK_THAT(e_flip, Contains(flipped) && Contains("checksum mismatch in /particles/position"));
   CHECK_THAT(e_info_flip, Contains("checksum mismatch in /particles/position"));
-  CHECK_THAT(e_layout, Contains(layout) && Contains("layout version 999") && Contains("reads layout version 1"));
+  CHECK_THAT(e_layout, Contains(layout) && Contains("layout version 999") && Contains(fmt::format("reads layout version {}", kCheckpointLayoutVersion)));
   CHECK_THAT(e_foreign, Contains(foreign) && Contains("not a rockdem checkpoint"));
   CHECK_THAT(e_missing, Contains(missing) && Contains("no such file"));
   CHECK(wrong == 0);

@@ -85,7 +85,7 @@ Energies energies(const Engine& e, double mu, Premise& pr) {
     }
     const BondState& b = pl.bonds[pl.bond[k]];
     const double A = b.area(), I = b.inertia(), J = b.polar();
-    en.bond += 0.5 * (b.fn * b.fn / (b.kn * A) + b.fs.squaredNorm() / (b.ks * A) + b.mt.squaredNorm() / (b.ks * J) +
+    en.bond += 0.5 * (b.fn * b.fn / (b.kn * A) + b.fs.squaredNorm() / (b.ks * A) + b.mt * b.mt / (b.ks * J) +
                       b.mb.squaredNorm() / (b.kn * I));
   }
   const auto& wl = e.wall_pairs();

@@ -402,7 +402,7 @@ TEST_CASE("bond shear strength is capped at c - sigma_c tan(phi) when sigma_n ex
   CHECK(bond_stresses(b, beta, tphi).tau_c == Approx(b.coh + 3.0 * b.ten * tphi).epsilon(1e-14));
   // sigma and tau with moments: sigma = -Fn/A + beta |Mb| R/I, tau = |Fs|/A + beta |Mt| R/J.
   b.mb = Vec3(0, 3e-4, 4e-4);  // |Mb| = 5e-4
-  b.mt = Vec3(2e-4, 0, 0);
+  b.mt = -2e-4;  // the sign does not matter
   b.fs = Vec3(0, 6.0, 8.0);  // |Fs| = 10
   const BondStresses st = bond_stresses(b, beta, tphi);
   CHECK(st.sigma == Approx(-3.0 * b.ten + beta * 5e-4 * b.radius / I).epsilon(1e-13));
