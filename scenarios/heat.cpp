@@ -8,10 +8,13 @@
 // snapshots), bonds broken by thermal stress, contact counts and the largest contact force.
 //
 // `hot_compression`: for each temperature, the same bonded specimen heated to it, then the
-// UCS and triaxial tests at test.confinements while hot, giving the study's Tables 3
-// (friction angle) and 4 (UCS) beside the lab values and the study's own PFC3D values.
+// UCS and triaxial tests at test.confinements while hot (or, with heat.tested = "cooled",
+// after cooling back to the start temperature by the same protocol), giving the study's
+// Tables 3 (friction angle) and 4 (UCS) beside the lab values and the study's own PFC3D
+// values: tables34.md, tables34.csv and the plot tables34.png.
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -209,6 +212,22 @@ std::string tables34_markdown(const std::vector<double>& temps, const std::vecto
   }
   return t4 + "\n" + t3;
 }
+
+// The same numbers as one CSV row per temperature, for tools/plot_tables34.py.
+std::string tables34_csv(const std::vector<double>& temps, const std::vector<LabOutcome>& res) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::string csv = "T_C,ucs_lab,ucs_pan2024,ucs,phi_lab,phi_pan2024,phi,cohesion_MPa,E_GPa\n";
+  for (std::size_t k = 0; k < temps.size(); ++k) {
+    const StudyRow* s = study_row(temps[k]);
+    const LoadingResult* u = res[k].ucs();
+    const MohrCoulombFit& mc = res[k].mc;
+    csv += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", temps[k],
+                       s ? s->ucs_lab : nan, s ? s->ucs_sim : nan, u ? u->elastic.peak / 1e6 : nan,
+                       s ? s->phi_lab : nan, s ? s->phi_sim : nan, mc.valid ? mc.friction_angle_deg : nan,
+                       mc.valid ? mc.cohesion / 1e6 : nan, u ? u->elastic.e_tangent / 1e9 : nan);
+  }
+  return csv;
+}
 }  // namespace
 
 int run_hot_compression(RunContext& ctx) {
@@ -216,6 +235,8 @@ int run_hot_compression(RunContext& ctx) {
   const LabSetup setup = read_lab_setup(cfg, ctx.seed);
   const HeatingSettings hs = read_heating_settings(cfg, setup.spec.temperature, true);
   const std::vector<double> temps = cfg.get_double_list("heat.temperatures_C", {25, 300, 600, 900}, {-273.0, 3000.0});
+  // The study does not say whether its specimens were tested hot or after cooling: both.
+  const bool cooled = cfg.get_choice("heat.tested", "hot", {"hot", "cooled"}) == "cooled";
   cfg.check_unknown();
   write_run_info(ctx.comm, ctx.out, cfg, "hot_compression", ctx.seed, ctx.command_line);
   Lab lab(ctx, setup);
@@ -230,14 +251,26 @@ int run_hot_compression(RunContext& ctx) {
     h.target = target;
     Lab::Conditioning cond;
     if (std::abs(target - hs.start) > 1e-9)
-      cond = [&](Engine& e, const Container& box) { h = heat_specimen(e, box, target, hs, nullptr); };
+      cond = [&](Engine& e, const Container& box) {
+        h = heat_specimen(e, box, target, hs, nullptr);
+        if (!cooled) return;
+        // Back to the start temperature by the same furnace protocol; the broken bonds and
+        // the time are those of both stages, the largest contact force that of the hot state.
+        const HeatingOutcome c = heat_specimen(e, box, hs.start, hs, nullptr);
+        h.time += c.time;
+        h.strain_increments += c.strain_increments;
+        h.broken_tension += c.broken_tension;
+        h.broken_shear += c.broken_shear;
+      };
     log::info("=== {:.0f} C ===", temps[k]);
     res.push_back(lab.run(setup.micro, curves, cracks, static_cast<int>(k) * per_t, cond));
     heat.push_back(h);
   }
   const std::string table = timing_report(lab.engine(), lab.elapsed(), lab.engine().step_index());
   if (ctx.comm.root()) {
-    std::string md = "# UCS and triaxial tests on heated specimens (tested hot)\n\n" +
+    std::string md = fmt::format("# UCS and triaxial tests on heated specimens ({})\n\n",
+                                 cooled ? fmt::format("tested after cooling back to {:.0f} C", hs.start - kZeroC)
+                                        : "tested hot") +
                      resolution(setup, res.front().particles) + "\n\n";
     std::string conf;
     for (double c : setup.confinements) conf += fmt::format("{}{:.3g}", conf.empty() ? "" : ", ", c / 1e6);
@@ -246,7 +279,8 @@ int run_hot_compression(RunContext& ctx) {
                       conf, hs.servo_walls ? fmt::format("servo-controlled at {:.3g} Pa", hs.servo_stress) : "fixed",
                       lab.engine().settings().thermal_law.name);
     md += tables34_markdown(temps, res);
-    md += "\nHeating before the tests (broken bonds are those of the heating alone):\n\n| T (C) | heating time (h) | "
+    md += std::string("\nHeating before the tests (broken bonds are those of the heating") +
+          (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | heating time (h) | "
           "strain increments | bonds broken tension + shear | max contact force (N) |\n|---|---|---|---|---|\n";
     for (const HeatingOutcome& h : heat)
       md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} |\n", h.target - kZeroC, h.time / 3600.0,
@@ -254,6 +288,7 @@ int run_hot_compression(RunContext& ctx) {
     md += "\n";
     md += kTimeMapping;
     write_text_atomic(ctx.out / "tables34.md", md);
+    write_text_atomic(ctx.out / "tables34.csv", tables34_csv(temps, res));
     log::info("\n{}", md);
     std::string js = "{\n  \"temperatures_C\": [";
     for (std::size_t k = 0; k < temps.size(); ++k) js += fmt::format("{}{:.6g}", k ? ", " : "", temps[k]);
@@ -265,6 +300,10 @@ int run_hot_compression(RunContext& ctx) {
     log::info("{}", table);
     write_text_atomic(ctx.out / "timing.txt", table);
     plot_compression(ctx.out);
+    // Debian's interpreter, where python3-matplotlib installs; results do not depend on the plot.
+    const std::string cmd = fmt::format("/usr/bin/python3 \"{}/tools/plot_tables34.py\" \"{}\" > /dev/null 2>&1",
+                                        ROCKDEM_SOURCE_DIR, ctx.out.string());
+    if (std::system(cmd.c_str()) == 0) log::info("plot: {}", (ctx.out / "tables34.png").string());
   }
   log::info("results in {}", ctx.out.string());
   return 0;

@@ -3,7 +3,14 @@
 # small examples (examples/heat_small.toml, examples/hot_ucs_small.toml), shortened.
 #   heat - 2 ranks, heat to 300 C: exit 0, a 300 C row in heating.md, the measured pipe-network
 #          conductivity within physics.md §8.4's 0.35-0.47 W/(m K), temperature snapshots written;
-#   hot  - 1 rank, UCS at 25 C and hot at 600 C: exit 0, both rows of Table 4 with a number.
+#   hot  - 1 rank, UCS at 25 C and hot at 600 C: exit 0, both rows of Table 4 with a number;
+#          then heat.tested = "cooled": heated to 600 C and cooled back, the heating time holds
+#          both furnace ramps (>= 2 x 575 C / (10 C/min)), and the UCS is the 25 C one within
+#          5 %: the thermal expansion and the bond thermal force are reversible (up to
+#          (alpha dT)^2 ~ 1e-5); what is not, frictional sliding and the few bonds the cycle
+#          breaks (6 of ~1,000 here, while cooling: 0 while heating), and the relaxations
+#          moving the particles, leave the peak within 1 % here (3.99 vs 4.01 MPa), well
+#          inside 5 % (this specimen's seed scatter is 9.5 %, tests/cli/ucs_ranks.sh).
 set -u
 case_=$1; rockdem=$2; mpiexec=$3; out=$4; src=$5
 fail() { echo "heat.sh $case_: $*"; exit 1; }
@@ -31,6 +38,22 @@ hot)
   for t in 25 600; do
     grep -Eq "^\| $t \| [0-9.]+ \| [0-9.]+ \| [0-9]+\.[0-9]+ \|" "$out/hot/tables34.md" || fail "no Table 4 row for $t C"
   done
+  "$rockdem" run "$src/examples/hot_ucs_small.toml" --set 'heat.temperatures_C=[25.0, 600.0]' --set 'heat.tested="cooled"' \
+    --set 'test.confinements=[0.0]' -o "$out/cooled" > "$out/cooled.log" 2>&1 || { cat "$out/cooled.log"; fail "cooled: exit code $?"; }
+  cat "$out/cooled/tables34.md"
+  grep -q "tested after cooling back to 25 C" "$out/cooled/tables34.md" || fail "cooled: title"
+  python3 - "$out/cooled/tables34.csv" "$out/cooled/tables34.md" <<'PY' || fail "cooled: not reversible"
+import csv, re, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+u25, u600 = float(rows[0]["ucs"]), float(rows[1]["ucs"])
+md = open(sys.argv[2]).read()
+heat = re.search(r"^\| 600 \| ([0-9.]+) \| [0-9]+ \| ([0-9]+) \+ ([0-9]+) \|", md, re.M)
+hours, broken = float(heat.group(1)), int(heat.group(2)) + int(heat.group(3))
+print(f"UCS 25 C {u25:.4g} MPa, after 600 C and cooling {u600:.4g} MPa; {hours:.3f} h, {broken} bonds broken")
+ramps = 2 * 575.0 / 10.0 / 60.0
+ok = hours >= ramps and abs(u600 - u25) <= 0.05 * u25
+sys.exit(0 if ok else 1)
+PY
   ;;
 *) fail "unknown case" ;;
 esac
