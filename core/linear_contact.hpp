@@ -39,21 +39,12 @@ struct LinearContactParams {
   bool has_dashpots() const { return beta_n > 0.0 || beta_s > 0.0; }
 };
 
-// Rotate a stored tangential vector into the plane normal to n, keeping its length
-// (LAMMPS/LIGGGHTS-style frame update; physics.md §3.5, the effect is minor). Used for the
-// bond vectors, whose magnitudes set the break.
-inline void project_to_plane(Vec3& v, const Vec3& n) {
-  const double len2 = v.squaredNorm();
-  if (len2 == 0.0) return;
-  v -= v.dot(n) * n;
-  const double new2 = v.squaredNorm();
-  if (new2 > 0.0) v *= std::sqrt(len2 / new2);
-}
-
-// The same without restoring the length, for the frictional shear force: the normal turns
-// by ~1e-6 rad per step, so the projection shortens the force by ~1e-12 per step, far below
-// the Coulomb and stiffness uncertainties, and saves a division and a square root per
-// contact per step (the hottest loop).
+// Rotate a stored tangential vector into the plane normal to n (LAMMPS/LIGGGHTS-style frame
+// update; physics.md §3.5) without restoring its length: the normal turns by ~1e-6 rad per
+// step, so the projection shortens the vector by ~1e-12 per step (1e-6 over a million
+// steps), far below the Coulomb, stiffness and strength uncertainties, and saves a division
+// and a square root per contact and per bond vector per step (the hottest loops). Used for
+// the frictional shear force and the bond's shear force and bending moment.
 inline void project_to_plane_fast(Vec3& v, const Vec3& n) { v -= v.dot(n) * n; }
 
 // Turn a tangential vector about n by `angle` (the pair's mean spin about the normal times

@@ -104,11 +104,18 @@ void read_contacts(const Comm& c, Reader& r, const Rows& b, ContactHistory& h) {
 }
 
 // One column per BondState member (core/bond_state_fields.hpp).
-void read_bonds(const Comm& c, Reader& r, const Rows& b, ContactHistory& h) {
+void read_bonds(const Comm& c, Reader& r, const Rows& b, const ParticleStore& p, ContactHistory& h) {
   const Entries en = read_counts(c, r, "/bonds", b, h.bond_offset);
   const auto partner = r.rows<std::int64_t>("/bonds/partner", 1, en.offset, en.count, en.total);
   h.bonds.resize(en.count);
   for (hsize_t k = 0; k < en.count; ++k) h.bonds[k].partner = partner[k];
+  // A bond belongs to its lower-gid end, and its vectors and the sign of its twist are taken
+  // along the normal from that end: a bond stored the other way round would be re-attached
+  // reversed (and its pair listed twice).
+  bool ordered = true;
+  for (std::size_t i = 0; i + 1 < h.bond_offset.size(); ++i)
+    for (std::uint32_t k = h.bond_offset[i]; k < h.bond_offset[i + 1]; ++k) ordered &= h.bonds[k].partner > p.gid[i];
+  if (c.any(!ordered)) r.fail("/bonds/partner: a bond is stored at its higher-gid end (the owner is the lower)");
   for (const BondVec3Field& f : kBondVec3Fields) {
     const auto v = r.rows<double>(fmt::format("/bonds/{}", f.name), 3, en.offset, en.count, en.total);
     for (hsize_t k = 0; k < en.count; ++k) h.bonds[k].state.*f.member = row3(v, k);
@@ -148,7 +155,7 @@ RestoreReport restore_checkpoint(Engine& e, const std::string& path) {
   const Rows rows = read_particles(c, r, e.particles());
   ContactHistory h;
   read_contacts(c, r, rows, h);
-  read_bonds(c, r, rows, h);
+  read_bonds(c, r, rows, e.particles(), h);
 
   apply_walls(w, e.walls());
   e.settings().domain = Box{row3(domain, 0), row3(domain, 1)};

@@ -140,7 +140,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
                static_cast<double>(g.bonds), g.unbalanced_ratio()});
     log_breaks(e, test_index, cracks);
     if (first_stress < 0) first_stress = std::max(sa, 0.0);
-    if (sa > peak) peak = sa;
+    if (sa > peak) {
+      peak = sa;
+      res.confinement_error_peak = res.confinement_error;
+    }
     ratios.push_back(g.unbalanced_ratio());
     if (peak > 2.0 * first_stress && sa < 0.95 * peak) past_peak = true;
     progress.update(e.step_index() - start, e.time(),
@@ -161,6 +164,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     std::nth_element(pre.begin(), pre.begin() + static_cast<long>(pre.size() / 2), pre.end());
     res.mean_ratio = pre[pre.size() / 2];
   }
+  if (sigma3 > 0.0 && res.confinement_error_peak > 0.01)
+    log::warn("test {}: the lateral servo held sigma3 = {:.3g} MPa only within {:.1f} % up to the peak (> 1 %): raise "
+              "test.servo_vmax (now {:.3g} m/s)", test_index, sigma3 / 1e6, 100.0 * res.confinement_error_peak,
+              ls.servo_vmax);
   if (res.mean_ratio > ls.ratio_warn)
     log::warn("test {}: median unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
               "quasi-static; lower test.platen_velocity", test_index, res.mean_ratio, ls.ratio_warn);

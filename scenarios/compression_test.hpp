@@ -34,6 +34,7 @@ struct LoadingResult {
   long cracks_tension = 0, cracks_shear = 0;  // during this test
   double mean_ratio = 0;                      // median unbalanced ratio below 90 % of the peak
   double confinement_error = 0;               // max |sigma_lateral - sigma3| / sigma3 while loading
+  double confinement_error_peak = 0;          // the same up to the peak (what the peak felt)
   long steps = 0;
 };
 

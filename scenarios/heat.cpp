@@ -185,7 +185,7 @@ int run_heat(RunContext& ctx) {
 }
 
 namespace {
-// Tables 3 and 4 of the study beside rockdem's hot tests (markdown).
+// Tables 3 and 4 of the study beside rockdem's tests on heated specimens (markdown).
 std::string tables34_markdown(const std::vector<double>& temps, const std::vector<LabOutcome>& res) {
   std::string t4 = "Table 4, UCS (MPa):\n\n| T (C) | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab | "
                    "rockdem / rockdem(first T) | lab / lab(25 C) | E (GPa) |\n|---|---|---|---|---|---|---|---|\n";
@@ -214,14 +214,15 @@ std::string tables34_markdown(const std::vector<double>& temps, const std::vecto
 }
 
 // The same numbers as one CSV row per temperature, for tools/plot_tables34.py.
-std::string tables34_csv(const std::vector<double>& temps, const std::vector<LabOutcome>& res) {
+std::string tables34_csv(const std::vector<double>& temps, const std::vector<LabOutcome>& res, bool cooled) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::string csv = "T_C,ucs_lab,ucs_pan2024,ucs,phi_lab,phi_pan2024,phi,cohesion_MPa,E_GPa\n";
+  std::string csv = "T_C,tested,ucs_lab,ucs_pan2024,ucs,phi_lab,phi_pan2024,phi,cohesion_MPa,E_GPa\n";
   for (std::size_t k = 0; k < temps.size(); ++k) {
     const StudyRow* s = study_row(temps[k]);
     const LoadingResult* u = res[k].ucs();
     const MohrCoulombFit& mc = res[k].mc;
-    csv += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", temps[k],
+    csv += fmt::format("{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", temps[k],
+                       cooled ? "cooled" : "hot",
                        s ? s->ucs_lab : nan, s ? s->ucs_sim : nan, u ? u->elastic.peak / 1e6 : nan,
                        s ? s->phi_lab : nan, s ? s->phi_sim : nan, mc.valid ? mc.friction_angle_deg : nan,
                        mc.valid ? mc.cohesion / 1e6 : nan, u ? u->elastic.e_tangent / 1e9 : nan);
@@ -280,17 +281,18 @@ int run_hot_compression(RunContext& ctx) {
                       lab.engine().settings().thermal_law.name);
     md += tables34_markdown(temps, res);
     md += std::string("\nHeating before the tests (broken bonds are those of the heating") +
-          (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | heating time (h) | "
-          "strain increments | bonds broken tension + shear | max contact force (N) |\n|---|---|---|---|---|\n";
+          (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | " + (cooled ? "heating + cooling" : "heating") +
+          " time (h) | strain increments | bonds broken tension + shear | max contact force" + (cooled ? " hot" : "") +
+          " (N) |\n|---|---|---|---|---|\n";
     for (const HeatingOutcome& h : heat)
       md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} |\n", h.target - kZeroC, h.time / 3600.0,
                         h.strain_increments, h.broken_tension, h.broken_shear, h.max_contact_force);
     md += "\n";
     md += kTimeMapping;
     write_text_atomic(ctx.out / "tables34.md", md);
-    write_text_atomic(ctx.out / "tables34.csv", tables34_csv(temps, res));
+    write_text_atomic(ctx.out / "tables34.csv", tables34_csv(temps, res, cooled));
     log::info("\n{}", md);
-    std::string js = "{\n  \"temperatures_C\": [";
+    std::string js = fmt::format("{{\n  \"tested\": \"{}\",\n  \"temperatures_C\": [", cooled ? "cooled" : "hot");
     for (std::size_t k = 0; k < temps.size(); ++k) js += fmt::format("{}{:.6g}", k ? ", " : "", temps[k]);
     js += "],\n  \"results\": [\n";
     for (std::size_t k = 0; k < res.size(); ++k)

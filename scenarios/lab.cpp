@@ -1,5 +1,6 @@
 #include "scenarios/lab.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -30,7 +31,11 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.confine_tol = cfg.get_double("test.confine_tolerance", l.confine_tol, Range::positive());
   l.confine_steps_max = cfg.get_int("test.confine_steps_max", l.confine_steps_max, Range::non_negative());
   l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
-  l.servo_vmax = cfg.get_double("test.servo_vmax", l.servo_vmax, Range::positive());
+  // The lateral wall must keep up with the dilation after the peak: its radial velocity is
+  // -(eps_r / eps_a) v_platen D / H, and eps_r / eps_a reaches ~3 there. The old fixed 0.05 m/s
+  // let sigma3 overshoot by 10 % at the peak of the 50 x 100 mm specimen at 0.075 m/s.
+  const double vmax_default = std::max(l.servo_vmax, 10.0 * l.platen_velocity * s.pack.size.x() / s.pack.size.z());
+  l.servo_vmax = cfg.get_double("test.servo_vmax", vmax_default, Range::positive());
   l.ratio_warn = cfg.get_double("test.ratio_warn", l.ratio_warn, Range::positive());
   l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
   s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());

@@ -33,8 +33,10 @@ def main(out: Path) -> None:
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend()
-    axes[0].set_title("Table 4: UCS")
-    axes[1].set_title("Table 3: friction angle")
+    tested = rows[0]["tested"] if rows else "hot"
+    how = "tested hot" if tested == "hot" else "tested after cooling"
+    axes[0].set_title(f"Table 4: UCS ({how})")
+    axes[1].set_title(f"Table 3: friction angle ({how})")
     fig.tight_layout()
     fig.savefig(out / "tables34.png", dpi=120)
 

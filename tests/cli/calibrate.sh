@@ -10,7 +10,9 @@
 #  - the written calibrated.toml holds the moduli/strengths of that row and `rockdem run`
 #    accepts it as a `compression` scenario (a short run);
 #  - calibration.md and calibration.csv exist with one stage-2 row and a friction angle
-#    between 30 and 70 deg (a real Mohr-Coulomb fit from two tests).
+#    between 30 and 70 deg (a real Mohr-Coulomb fit from two tests);
+#  - the lateral servo held the 5 MPa confinement within 1 % (issue 3's bar) up to the peak
+#    of that triaxial (curves.csv, every recorded point after the first two).
 # ~60 s on one core.
 set -u
 rockdem=$1; out=$2/calibrate; src=$3
@@ -42,6 +44,13 @@ for key, col in [("emod", "emod"), ("tensile_strength", "tensile_strength"), ("c
     print(f"calibrated.toml {table}.{key} = {a:.6g}, calibration.csv {b:.6g}")
     ok = ok and abs(a - b) <= 1e-5 * abs(b)
 ok = ok and cal["run"]["scenario"] == "compression" and "calibrate" not in cal
+tri = [r for r in csv.DictReader(open(d + "/curves.csv")) if float(r["sigma3"]) > 0]
+last_test = [r for r in tri if r["test"] == tri[-1]["test"]]
+k_peak = max(range(len(last_test)), key=lambda k: float(last_test[k]["stress_axial"]))
+s3 = float(last_test[0]["sigma3"])
+err = max(abs(float(r["sigma_lateral"]) - s3) / s3 for r in last_test[2:k_peak + 1])
+print(f"triaxial at {s3 / 1e6:.3g} MPa: lateral stress within {100 * err:.2f} % of it up to the peak")
+ok = ok and err <= 0.01
 sys.exit(0 if ok else 1)
 PY
 "$rockdem" run "$out/cal/calibrated.toml" -o "$out/run" --set test.max_steps=200 --set pack.servo_steps_max=100 \

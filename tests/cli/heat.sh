@@ -18,7 +18,7 @@ rm -rf "$out/$case_"
 case "$case_" in
 heat)
   "$mpiexec" -n 2 --oversubscribe --allow-run-as-root "$rockdem" run "$src/examples/heat_small.toml" \
-    --set 'heat.temperatures_C=[300.0]' -o "$out/heat" > "$out/heat.log" 2>&1 || { cat "$out/heat.log"; fail "exit code $?"; }
+    --set 'heat.temperatures_C=[300.0]' -o "$out/heat" > "$out/heat.log" 2>&1 || { rc=$?; cat "$out/heat.log"; fail "exit code $rc"; }
   cat "$out/heat.log"
   grep -Eq '^\| 300 \| 0\.[0-9]+ \| [0-9.]+ / 2[0-9][0-9]\.[0-9] / 300\.0 \|' "$out/heat/heating.md" || fail "no 300 C row in heating.md"
   python3 - "$out/heat/summary.json" <<'PY' || fail "conductivity out of range"
@@ -33,21 +33,26 @@ PY
   ;;
 hot)
   "$rockdem" run "$src/examples/hot_ucs_small.toml" --set 'heat.temperatures_C=[25.0, 600.0]' \
-    --set 'test.confinements=[0.0]' -o "$out/hot" > "$out/hot.log" 2>&1 || { cat "$out/hot.log"; fail "exit code $?"; }
+    --set 'test.confinements=[0.0]' -o "$out/hot" > "$out/hot.log" 2>&1 || { rc=$?; cat "$out/hot.log"; fail "exit code $rc"; }
   cat "$out/hot.log"
   for t in 25 600; do
     grep -Eq "^\| $t \| [0-9.]+ \| [0-9.]+ \| [0-9]+\.[0-9]+ \|" "$out/hot/tables34.md" || fail "no Table 4 row for $t C"
   done
-  "$rockdem" run "$src/examples/hot_ucs_small.toml" --set 'heat.temperatures_C=[25.0, 600.0]' --set 'heat.tested="cooled"' \
-    --set 'test.confinements=[0.0]' -o "$out/cooled" > "$out/cooled.log" 2>&1 || { cat "$out/cooled.log"; fail "cooled: exit code $?"; }
+  # The same specimen (same configuration, 1 rank) at 600 C, cooled back before its UCS test.
+  "$rockdem" run "$src/examples/hot_ucs_small.toml" --set 'heat.temperatures_C=[600.0]' --set 'heat.tested="cooled"' \
+    --set 'test.confinements=[0.0]' -o "$out/cooled" > "$out/cooled.log" 2>&1 ||
+    { rc=$?; cat "$out/cooled.log"; fail "cooled: exit code $rc"; }
   cat "$out/cooled/tables34.md"
   grep -q "tested after cooling back to 25 C" "$out/cooled/tables34.md" || fail "cooled: title"
-  python3 - "$out/cooled/tables34.csv" "$out/cooled/tables34.md" <<'PY' || fail "cooled: not reversible"
+  python3 - "$out/hot/tables34.csv" "$out/cooled/tables34.csv" "$out/cooled/tables34.md" <<'PY' || fail "cooled: not reversible"
 import csv, re, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-u25, u600 = float(rows[0]["ucs"]), float(rows[1]["ucs"])
-md = open(sys.argv[2]).read()
+hot = list(csv.DictReader(open(sys.argv[1])))
+cooled = list(csv.DictReader(open(sys.argv[2])))
+assert hot[0]["T_C"] == "25" and cooled[0]["T_C"] == "600" and cooled[0]["tested"] == "cooled", "rows"
+u25, u600 = float(hot[0]["ucs"]), float(cooled[0]["ucs"])
+md = open(sys.argv[3]).read()
 heat = re.search(r"^\| 600 \| ([0-9.]+) \| [0-9]+ \| ([0-9]+) \+ ([0-9]+) \|", md, re.M)
+assert heat, "no 600 C heating row in tables34.md"
 hours, broken = float(heat.group(1)), int(heat.group(2)) + int(heat.group(3))
 print(f"UCS 25 C {u25:.4g} MPa, after 600 C and cooling {u600:.4g} MPa; {hours:.3f} h, {broken} bonds broken")
 ramps = 2 * 575.0 / 10.0 / 60.0

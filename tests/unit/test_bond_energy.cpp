@@ -244,8 +244,8 @@ TEST_CASE("undamped bonded lattice between rigid walls conserves kinetic + bond 
 }
 
 TEST_CASE("undamped self-stressed bonded lattice conserves energy", "[bond][energy]") {
-  // Regression for a fixed bug (core/contact_forces.cpp now feeds the exact centre-distance
-  // change as the normal increment; before: update_bond `b.fn -= b.kn * A * ddn` with
+  // Regression for a fixed bug (core/contact_forces.cpp now feeds the centre-distance change,
+  // to second order in the step, as the normal increment; before: update_bond `b.fn -= b.kn * A * ddn` with
   // ddn = dd . n, n the end-of-step normal): the normal increment registered by the bond,
   // dx . n_new, exceeds the true change of the centre distance by |dx_t|^2 / (2 d) at every
   // step with a tangential relative motion dx_t (a rigid rotation by alpha registers an

@@ -14,9 +14,11 @@
 // step's increment; that increment is the tolerance of every break check below.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "core/timestep.hpp"
@@ -385,6 +387,52 @@ TEST_CASE("shear break under normal stress: |Fs|/A = c - sigma_n tan(phi_b) (Moh
   CHECK(std::abs(c_fit - coh) <= c1.dtau + c1.slack + std::abs(c1.sn) * tol);
 }
 
+TEST_CASE("bond_check decides as bond_stresses compared with the strengths", "[bond][pbond][break]") {
+  // The step's break test (squared, multiplied through by A R) against the textbook form:
+  // sigma >= sigma_c -> tension, else tau >= tau_c -> shear. Random states over both signs of
+  // Fn, moments and shear forces around the strengths, beta 0 / 0.5 / 1, strength factor
+  // 0 / 0.6 / 1. Only states within 1e-9 of a threshold (where round-off may decide either
+  // way) are skipped; the rest must agree exactly, and every outcome must occur.
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long agree = 0, ties = 0, n_tension = 0, n_shear = 0, n_intact = 0;
+  for (int k = 0; k < 30000; ++k) {
+    BondState b;
+    b.radius = 1e-4 * (1.0 + std::abs(u(rng)) * 9.0);
+    b.ten = 1e7 * (1.0 + std::abs(u(rng)));
+    b.coh = 2e7 * (1.0 + std::abs(u(rng)));
+    const double A = b.area(), R = b.radius;
+    const double beta = (k % 3) * 0.5, strength = (k / 3) % 3 == 0 ? 0.0 : ((k / 3) % 3 == 1 ? 0.6 : 1.0);
+    const double tphi = std::tan((30.0 + 45.0 * std::abs(u(rng))) * std::numbers::pi / 180.0);
+    b.fn = 2.0 * u(rng) * b.ten * A;                                        // -2..2 sigma_c A
+    b.fs = Vec3(u(rng), u(rng), 0.0) * (0.6 * b.coh * A);                  // |tau| ~ 0.5 c
+    b.mb = Vec3(u(rng), 0.0, u(rng)) * (0.3 * b.ten * A * R / std::max(beta, 0.5));
+    b.mt = u(rng) * 0.3 * b.coh * A * R / std::max(beta, 0.5);
+    const BondStresses st = bond_stresses(b, beta, tphi, strength);
+    const double ten = strength * b.ten;
+    const double scale = std::max({std::abs(st.sigma), std::abs(ten), std::abs(st.tau), std::abs(st.tau_c), 1.0});
+    if (std::abs(st.sigma - ten) < 1e-9 * scale || std::abs(st.tau - st.tau_c) < 1e-9 * scale) {
+      ++ties;
+      continue;
+    }
+    const BondStatus want = st.sigma >= ten ? BondStatus::kTension
+                            : st.tau >= st.tau_c ? BondStatus::kShear
+                                                 : BondStatus::kIntact;
+    const BondStatus got = bond_check(b, beta, tphi, strength);
+    agree += got == want;
+    if (got != want)
+      FAIL_CHECK("state " << k << ": sigma " << st.sigma << " vs " << ten << ", tau " << st.tau << " vs " << st.tau_c);
+    n_tension += want == BondStatus::kTension;
+    n_shear += want == BondStatus::kShear;
+    n_intact += want == BondStatus::kIntact;
+  }
+  CHECK(ties < 10);
+  CHECK(agree + ties == 30000);
+  CHECK(n_tension > 1000);
+  CHECK(n_shear > 1000);
+  CHECK(n_intact > 1000);
+}
+
 TEST_CASE("bond shear strength is capped at c - sigma_c tan(phi) when sigma_n exceeds sigma_c",
           "[bond][pbond]") {
   // bond_stresses() directly (the cap can never decide a break inside update_bond: sigma_n >
@@ -525,8 +573,9 @@ TEST_CASE("BondParams moment factor and friction angle reach the bond law", "[bo
 }
 
 TEST_CASE("a rigidly rotating bonded pair carries no bond force", "[bond][pbond]") {
-  // Regression (fixed in core/contact_forces.cpp: the normal increment is now the exact change
-  // of the centre distance; before, ddn = dd . n with n the end-of-step normal). The pair is turned rigidly about z by alpha = W dt per step
+  // Regression (fixed in core/contact_forces.cpp: the normal increment is now the change of
+  // the centre distance, its second-order expansion; before, ddn = dd . n with n the
+  // end-of-step normal). The pair is turned rigidly about z by alpha = W dt per step
   // (prescribed centre steps are exact chords of the rotation, both balls spin at W), so the
   // centre distance stays 2R to round-off and nothing deforms. The relative displacement of
   // a step, the chord d [(1 - cos alpha) n_new + sin alpha t], is projected on n_new and
