@@ -1,8 +1,9 @@
 #pragma once
 // The rank-comparison tests' specimen: a jittered cubic lattice of n^3 sites at spacing a,
 // radii 0.48-0.53 a (about half the axis neighbours touch), jitter +-0.025 a, all drawn from
-// the site's gid (stream 7), so every rank count builds the same particles. Each rank adds
-// the sites with gid % size == rank; `add(gid, x, r, k)` is called for them (k: the layer).
+// the site's gid (counter-RNG stream `stream`, keys 1-4), so every rank count builds the
+// same particles. Each rank adds the sites with gid % size == rank; `add(gid, x, r, k)` is
+// called for them (k: the layer).
 #include <cstdint>
 
 #include "core/rng.hpp"
@@ -12,7 +13,7 @@
 namespace rockdem_test {
 
 template <class Add>
-void for_each_lattice_site(const rockdem::Comm& c, int n, double a, Add&& add) {
+void for_each_lattice_site(const rockdem::Comm& c, int n, double a, Add&& add, std::uint64_t stream = 7) {
   using rockdem::Vec3;
   namespace rng = rockdem::rng;
   long g = 0;
@@ -22,8 +23,10 @@ void for_each_lattice_site(const rockdem::Comm& c, int n, double a, Add&& add) {
         if (g % c.size != c.rank) continue;
         const auto u = static_cast<std::uint64_t>(g);
         const Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                       0.05 * a * Vec3(rng::uniform(7, u, 1) - 0.5, rng::uniform(7, u, 2) - 0.5, rng::uniform(7, u, 3) - 0.5);
-        const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(7, u, 4));
+                       0.05 * a *
+                           Vec3(rng::uniform(stream, u, 1) - 0.5, rng::uniform(stream, u, 2) - 0.5,
+                                rng::uniform(stream, u, 3) - 0.5);
+        const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(stream, u, 4));
         add(g, x, r, k);
       }
 }

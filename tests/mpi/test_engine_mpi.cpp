@@ -3,6 +3,7 @@
 // splitting MPI_COMM_WORLD: the first k ranks form a communicator of size k.
 #include <catch2/catch.hpp>
 
+#include "jittered_lattice.hpp"
 #include "sub_comm.hpp"
 
 #include <algorithm>
@@ -49,19 +50,16 @@ EngineSettings dense_settings() {
 }
 
 void fill_lattice(Engine& e, int n_side, double a) {
-  const Comm& c = e.comm();
-  long g = 0;
-  for (int k = 0; k < n_side; ++k)
-    for (int j = 0; j < n_side; ++j)
-      for (int i = 0; i < n_side; ++i, ++g) {
-        if (g % c.size != c.rank) continue;
+  // Stream 3, with a small random velocity per particle from keys 5-7 of the same stream.
+  rockdem_test::for_each_lattice_site(
+      e.comm(), n_side, a,
+      [&](long g, const Vec3& x, double r, int) {
         const auto u = static_cast<std::uint64_t>(g);
-        const Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                       0.05 * a * Vec3(rng::uniform(3, u, 1) - 0.5, rng::uniform(3, u, 2) - 0.5, rng::uniform(3, u, 3) - 0.5);
-        const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(3, u, 4));
         const std::size_t idx = e.particles().add_owned(g, x, r, 2650.0);
-        e.particles().v[idx] = 0.01 * Vec3(rng::uniform(3, u, 5) - 0.5, rng::uniform(3, u, 6) - 0.5, rng::uniform(3, u, 7) - 0.5);
-      }
+        e.particles().v[idx] =
+            0.01 * Vec3(rng::uniform(3, u, 5) - 0.5, rng::uniform(3, u, 6) - 0.5, rng::uniform(3, u, 7) - 0.5);
+      },
+      3);
 }
 
 void add_box_walls(Engine& e, double L) {
