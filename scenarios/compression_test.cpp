@@ -1,5 +1,6 @@
 #include "scenarios/compression_test.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -76,6 +77,29 @@ void log_breaks(Engine& e, int test, CsvWriter& cracks) {
   for (std::size_t k = 0; k + w <= all.size(); k += w) cracks.row(std::vector<double>(all.begin() + k, all.begin() + k + w));
 }
 
+// Servos every wall towards sp.target until the three wall stresses are all within `tol`
+// of it (checked every 50 steps) or `steps_max` steps have passed; returns the steps taken.
+long servo_all(Engine& e, const Container& box, const ServoParams& sp, double tol, long steps_max, bool& converged) {
+  converged = false;
+  long k = 0;
+  while (k < steps_max) {
+    e.step();
+    const ContainerState cs = box.measure(e, 1.0);
+    box.servo(e, cs, sp, sp);
+    if (k++ % 50 == 0 && std::abs(cs.sigma_lateral - sp.target) < tol && std::abs(cs.sigma_top - sp.target) < tol &&
+        std::abs(cs.sigma_bottom - sp.target) < tol) {
+      converged = true;
+      break;
+    }
+  }
+  box.stop(e);
+  return k;
+}
+
+double largest_wall_stress(const ContainerState& c) {
+  return std::max({std::abs(c.sigma_lateral), std::abs(c.sigma_top), std::abs(c.sigma_bottom)});
+}
+
 }  // namespace
 
 LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
@@ -83,24 +107,48 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   LoadingResult res;
   res.sigma3 = sigma3;
   e.take_breaks();
-  const GlobalStats g0 = e.stats();
+  GlobalStats g0 = e.stats();
   const ServoParams lateral{sigma3, ls.servo_alpha, ls.servo_vmax};
   Progress progress(fmt::format("test {} sigma3={:.3g} MPa", test_index, sigma3 / 1e6), 0, ls.progress_seconds);
 
+  // 0. A specimen carrying far more than the test's starting stress (locked in by heating
+  // between fixed walls, say) is unloaded quasi-statically by the servo first: a sudden
+  // release would shatter it, and the platens' first reading would pass for a peak.
+  ContainerState c0 = box.measure(e, 1.0);
+  res.start_stress = largest_wall_stress(c0);
+  const double start_target = sigma3 > 0.0 ? sigma3 : ls.seating_stress;
+  if (res.start_stress > std::max(ls.release_limit, 2.0 * sigma3)) {
+    log::warn("test {}: the walls carry up to {:.4g} MPa before the test (> test.release_limit {:.3g} MPa; heating "
+              "between fixed walls locks stress in): servoing them down to {:.3g} MPa first",
+              test_index, res.start_stress / 1e6, ls.release_limit / 1e6, start_target / 1e6);
+    bool ok = false;
+    res.unload_steps = servo_all(e, box, {start_target, ls.servo_alpha, ls.servo_vmax},
+                                 std::max(ls.confine_tol * start_target, 0.1 * ls.seating_stress), ls.unload_steps_max,
+                                 ok);
+    const GlobalStats g = e.stats();
+    res.unload_broken = (g.broken_tension - g0.broken_tension) + (g.broken_shear - g0.broken_shear);
+    log_breaks(e, test_index, cracks);
+    g0 = g;
+    const double left = largest_wall_stress(box.measure(e, 1.0));
+    log::info("test {}: unloaded to {:.4g} MPa in {} steps, {} bonds broken while unloading", test_index, left / 1e6,
+              res.unload_steps, res.unload_broken);
+    if (!ok)
+      log::warn("test {}: the unloading did not reach {:.3g} MPa within test.unload_steps_max = {} steps ({:.4g} MPa "
+                "left): the test starts from a loaded specimen", test_index, start_target / 1e6, ls.unload_steps_max,
+                left / 1e6);
+  }
+
   // 1. Confinement: isotropic servo to sigma3, or remove the lateral wall for UCS (after
   // taking the specimen's dimensions from it).
-  ContainerState c0 = box.measure(e, 1.0);
   if (sigma3 > 0.0) {
-    for (long k = 0; k < ls.confine_steps_max; ++k) {
-      e.step();
-      const ContainerState cs = box.measure(e, 1.0);
-      box.servo(e, cs, lateral, lateral);
-      const double tol = ls.confine_tol * sigma3;
-      if (k % 50 == 0 && std::abs(cs.sigma_lateral - sigma3) < tol && std::abs(cs.sigma_top - sigma3) < tol &&
-          std::abs(cs.sigma_bottom - sigma3) < tol)
-        break;
-    }
+    bool ok = false;
+    servo_all(e, box, lateral, ls.confine_tol * sigma3, ls.confine_steps_max, ok);
+    if (!ok)
+      log::warn("test {}: the servo did not bring the walls within {:.1f} % of sigma3 = {:.3g} MPa in "
+                "test.confine_steps_max = {} steps", test_index, 100.0 * ls.confine_tol, sigma3 / 1e6,
+                ls.confine_steps_max);
   } else {
+    c0 = box.measure(e, 1.0);  // the unloaded specimen's dimensions, while the lateral wall is there
     box.remove_lateral(e);
   }
   box.stop(e);
@@ -154,6 +202,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   }
   box.stop(e);
   res.steps = e.step_index() - start;
+  res.peak_found = peak > 2.0 * first_stress;
+  if (!res.peak_found)
+    log::warn("test {}: no peak: the axial stress never rose above twice its first reading ({:.4g} MPa); the reported "
+              "peak {:.4g} MPa is not a strength", test_index, first_stress / 1e6, peak / 1e6);
   res.elastic = analyse_curve(res.curve);
   // Quasi-static measure: the median ratio over the pre-peak points below 90 % of the peak
   // (the cracking just before the peak is dynamic in any loading rate).

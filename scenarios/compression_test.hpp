@@ -21,6 +21,13 @@ struct LoadingSettings {
   double servo_alpha = 0.5, servo_vmax = 0.05;
   double confine_tol = 0.01;        // relative, before axial loading starts
   long confine_steps_max = 20000;
+  // A specimen that starts the test carrying more than release_limit on its walls (after
+  // heating between fixed walls, say) is first servoed down quasi-statically: to sigma3
+  // (triaxial) or to seating_stress before the lateral wall is removed (UCS). Releasing
+  // 200 MPa of locked-in stress at once shatters it (bonds 7829 -> 3719 in 100 steps).
+  double seating_stress = 1.0e5;    // [Pa] (pack.stress)
+  double release_limit = 1.0e6;     // [Pa]
+  long unload_steps_max = 500000;
   long record_every = 50;
   long max_steps = 2'000'000;
   double ratio_warn = 0.02;         // warn if the median unbalanced ratio before the peak exceeds it
@@ -36,6 +43,10 @@ struct LoadingResult {
   double confinement_error = 0;               // max |sigma_lateral - sigma3| / sigma3 while loading
   double confinement_error_peak = 0;          // the same up to the peak (what the peak felt)
   long steps = 0;
+  double start_stress = 0;    // largest wall stress when the test began [Pa]
+  long unload_steps = 0;      // servo steps spent unloading a specimen above release_limit
+  long unload_broken = 0;     // bonds broken during that unloading (not in cracks_*)
+  bool peak_found = false;    // the axial stress rose to twice its first value: the peak is a strength
 };
 
 // Runs one test on the specimen currently in the engine; writes curve rows to `curve`

@@ -199,7 +199,8 @@ std::string tables34_markdown(const std::vector<double>& temps, const std::vecto
     const std::string lab_u = s ? fmt::format("{:.2f}", s->ucs_lab) : "-";
     const std::string sim_u = s ? fmt::format("{:.2f}", s->ucs_sim) : "-";
     t4 += fmt::format("| {:.0f} | {} | {} | {} | {} | {} | {} | {} |\n", temps[k], lab_u, sim_u,
-                      u ? fmt::format("{:.2f}", ucs) : "-", s && u ? rel(ucs, s->ucs_lab) : "-",
+                      u ? fmt::format("{:.2f}{}", ucs, u->peak_found ? "" : " (no peak)") : "-",
+                      s && u ? rel(ucs, s->ucs_lab) : "-",
                       u && u0 ? fmt::format("{:.3f}", u->elastic.peak / u0->elastic.peak) : "-",
                       s ? fmt::format("{:.3f}", s->ucs_lab / kStudy[0].ucs_lab) : "-",
                       u ? fmt::format("{:.3f}", u->elastic.e_tangent / 1e9) : "-");
@@ -283,10 +284,15 @@ int run_hot_compression(RunContext& ctx) {
     md += std::string("\nHeating before the tests (broken bonds are those of the heating") +
           (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | " + (cooled ? "heating + cooling" : "heating") +
           " time (h) | strain increments | bonds broken tension + shear | max contact force" + (cooled ? " hot" : "") +
-          " (N) |\n|---|---|---|---|---|\n";
-    for (const HeatingOutcome& h : heat)
-      md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} |\n", h.target - kZeroC, h.time / 3600.0,
-                        h.strain_increments, h.broken_tension, h.broken_shear, h.max_contact_force);
+          " (N) | largest wall stress after (MPa) | bonds broken unloading before the UCS test |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < heat.size(); ++k) {
+      const HeatingOutcome& h = heat[k];
+      const LoadingResult* u = res[k].ucs();
+      md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} | {:.4g} | {} |\n", h.target - kZeroC,
+                        h.time / 3600.0, h.strain_increments, h.broken_tension, h.broken_shear, h.max_contact_force,
+                        h.wall_stress / 1e6, u && u->unload_steps > 0 ? fmt::format("{}", u->unload_broken) : "-");
+    }
     md += "\n";
     md += kTimeMapping;
     write_text_atomic(ctx.out / "tables34.md", md);

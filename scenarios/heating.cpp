@@ -172,6 +172,10 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   out.max_contact_force = max_contact_force(e);
   out.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
   for (int w : heaters) out.wall_heat += walls[w].heat_flow;
+  {
+    const ContainerState cs = box.measure(e, 1.0);
+    out.wall_stress = std::max({std::abs(cs.sigma_lateral), std::abs(cs.sigma_top), std::abs(cs.sigma_bottom)});
+  }
   long cold = 0;
   for (std::size_t i = 0; i < e.particles().n_owned; ++i) cold += std::abs(e.particles().temp[i] - target) > 1.0;
   out.unheated = e.comm().sum(cold);
@@ -181,9 +185,10 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   }
   log::info("heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
             "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles without pipes left behind), {} contacts, max contact force "
-            "{:.4g} N, bonds broken {} tension + {} shear",
+            "{:.4g} N, bonds broken {} tension + {} shear, largest wall stress {:.4g} MPa",
             target - 273.15, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
-            out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear);
+            out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear,
+            out.wall_stress / 1e6);
   return out;
 }
 

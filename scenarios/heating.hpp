@@ -66,6 +66,7 @@ struct HeatingOutcome {
   double max_contact_force = 0;      // [N], linear + bond parts
   double mean_contact_force = 0;     // [N]
   double wall_heat = 0;              // total power from the walls at the end [W]
+  double wall_stress = 0;            // largest wall stress at the end [Pa] (locked in by fixed walls)
   long unheated = 0;                 // particles more than 1 K from the target (no pipes)
 };
 

@@ -30,6 +30,10 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.max_steps = cfg.get_int("test.max_steps", l.max_steps, {1.0, std::nullopt});
   l.confine_tol = cfg.get_double("test.confine_tolerance", l.confine_tol, Range::positive());
   l.confine_steps_max = cfg.get_int("test.confine_steps_max", l.confine_steps_max, Range::non_negative());
+  l.seating_stress = s.pack.stress > 0.0 ? s.pack.stress : l.seating_stress;
+  l.release_limit = cfg.get_double("test.release_limit", std::max(l.release_limit, 10.0 * l.seating_stress),
+                                   Range::positive());
+  l.unload_steps_max = cfg.get_int("test.unload_steps_max", l.unload_steps_max, Range::non_negative());
   l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
   // The lateral wall must keep up with the dilation after the peak: its radial velocity is
   // -(eps_r / eps_a) v_platen D / H, and eps_r / eps_a reaches ~3 there. The old fixed 0.05 m/s

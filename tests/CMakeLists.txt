@@ -57,8 +57,8 @@ foreach(case bitwise ranks sigterm_np2 sigterm_np1 sigkill refuse info)
 endforeach()
 
 # The thermal scenarios end to end (tests/cli/heat.sh): heating with the conductivity test on
-# 2 ranks, and hot UCS tests.
-foreach(case heat hot)
+# 2 ranks, hot UCS tests, and the unload after heating between fixed walls.
+foreach(case heat hot fixed)
   add_test(NAME heat_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/heat.sh ${case} $<TARGET_FILE:rockdem>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -10,7 +10,19 @@
 #          (alpha dT)^2 ~ 1e-5); what is not, frictional sliding and the few bonds the cycle
 #          breaks (6 of ~1,000 here, while cooling: 0 while heating), and the relaxations
 #          moving the particles, leave the peak within 1 % here (3.99 vs 4.01 MPa), well
-#          inside 5 % (this specimen's seed scatter is 9.5 %, tests/cli/ucs_ranks.sh).
+#          inside 5 % (this specimen's seed scatter is 9.5 %, tests/cli/ucs_ranks.sh);
+#   fixed - 1 rank, UCS at 25 C and after heating to 900 C between fixed walls: the walls then
+#          carry the constrained thermal stress of an isotropic elastic body, 3 K alpha dT =
+#          E alpha dT / (1 - 2 nu), with the specimen's own E and nu from its UCS test (5.94
+#          vs 5.84 MPa; 15 % allows for the tangent E_t50 and nu of a loaded specimen standing
+#          for the initial moduli, and the particles without pipes that stay cold). One rank
+#          because the radial gauge of this 757-ball specimen gives a noisy nu: the 2-rank
+#          specimen (another packing) read nu 0.34 where its locked-in 6.14 MPa implies 0.17.
+#          The UCS test unloads that stress by the servo before removing the lateral wall (a
+#          sudden release shattered a specimen holding 223 MPa), finds a real peak, and the
+#          UCS is the 25 C one within 5 % (no bond breaks while heating, ~1 % while unloading;
+#          thermal expansion is reversible): 3.92 vs 4.0 MPa (2 ranks: 4.62 vs 4.43). The 25 C
+#          test must not unload.
 set -u
 case_=$1; rockdem=$2; mpiexec=$3; out=$4; src=$5
 fail() { echo "heat.sh $case_: $*"; exit 1; }
@@ -57,6 +69,29 @@ hours, broken = float(heat.group(1)), int(heat.group(2)) + int(heat.group(3))
 print(f"UCS 25 C {u25:.4g} MPa, after 600 C and cooling {u600:.4g} MPa; {hours:.3f} h, {broken} bonds broken")
 ramps = 2 * 575.0 / 10.0 / 60.0
 ok = hours >= ramps and abs(u600 - u25) <= 0.05 * u25
+sys.exit(0 if ok else 1)
+PY
+  ;;
+fixed)
+  "$rockdem" run "$src/examples/hot_ucs_small.toml" \
+    --set 'heat.temperatures_C=[25.0, 900.0]' --set 'heat.walls="fixed"' --set 'test.confinements=[0.0]' \
+    -o "$out/fixed" > "$out/fixed.log" 2>&1 || { rc=$?; cat "$out/fixed.log"; fail "exit code $rc"; }
+  grep -E "warning|unload|test 0:" "$out/fixed.log"
+  cat "$out/fixed/tables34.md"
+  python3 - "$out/fixed/summary.json" <<'PY' || fail "fixed-wall heating and unloading"
+import json, sys
+s = json.load(open(sys.argv[1]))
+cold, hot = s["results"][0]["tests"][0], s["results"][1]["tests"][0]
+alpha, dT = 5.6e-6, 875.0  # examples/hot_ucs_small.toml (Table 5); 25 -> 900 C
+e, nu = hot["E_tangent50_Pa"], hot["poisson"]
+locked = hot["start_stress_Pa"]
+theory = e * alpha * dT / (1.0 - 2.0 * nu)
+u25, u900 = cold["peak_Pa"], hot["peak_Pa"]
+print(f"locked-in {locked/1e6:.4g} MPa vs E alpha dT / (1 - 2 nu) = {theory/1e6:.4g} MPa (E {e/1e9:.4g} GPa, nu {nu:.3f}); "
+      f"unloaded in {hot['unload_steps']} steps ({hot['unload_broken']} bonds broken); UCS 25 C {u25/1e6:.4g}, "
+      f"900 C {u900/1e6:.4g} MPa, peak found {hot['peak_found']}; 25 C unload steps {cold['unload_steps']}")
+ok = abs(locked - theory) <= 0.15 * theory and hot["unload_steps"] > 0 and hot["peak_found"]
+ok = ok and abs(u900 - u25) <= 0.05 * u25 and cold["unload_steps"] == 0 and cold["peak_found"]
 sys.exit(0 if ok else 1)
 PY
   ;;
