@@ -12,6 +12,7 @@
 // after cooling back to the start temperature by the same protocol), giving the study's
 // Tables 3 (friction angle) and 4 (UCS) beside the lab values and the study's own PFC3D
 // values: tables34.md, tables34.csv and the plot tables34.png.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -114,6 +115,8 @@ int run_heat(RunContext& ctx) {
     s0.bonds = g.bonds;
     s0.max_contact_force = max_contact_force(e);
     s0.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
+    const ContainerState cs = box.measure(e, 1.0);
+    s0.wall_stress = std::max({std::abs(cs.sigma_lateral), std::abs(cs.sigma_top), std::abs(cs.sigma_bottom)});
     stages.push_back(s0);
   }
   for (double t_c : temps) {
@@ -133,12 +136,14 @@ int run_heat(RunContext& ctx) {
                       e.settings().thermal.expansion, e.settings().thermal_law.name);
     md += "| T (C) | heating time (h) | T min / mean / max (C) | touching contacts | force-carrying contacts | "
           "max contact force (N) | mean contact force (N) | intact bonds | broken so far, tension + shear | "
-          "strain increments | particles without pipes |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "strain increments | particles without pipes | largest wall stress (MPa) |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const HeatingOutcome& s : stages)
-      md += fmt::format("| {:.0f} | {:.3f} | {:.1f} / {:.1f} / {:.1f} | {} | {} | {:.4g} | {:.4g} | {} | {} + {} | {} | {} |\n",
+      md += fmt::format("| {:.0f} | {:.3f} | {:.1f} / {:.1f} / {:.1f} | {} | {} | {:.4g} | {:.4g} | {} | {} + {} | {} | {} | "
+                        "{:.4g} |\n",
                         s.target - kZeroC, s.time / 3600.0, s.t_min - kZeroC, s.t_mean - kZeroC, s.t_max - kZeroC,
                         s.contacts, s.force_contacts, s.max_contact_force, s.mean_contact_force, s.bonds,
-                        s.broken_tension, s.broken_shear, s.strain_increments, s.unheated);
+                        s.broken_tension, s.broken_shear, s.strain_increments, s.unheated, s.wall_stress / 1e6);
     md += "\n(T min and mean include the particles without any pipe, which no conduction reaches.)\n";
     md += fmt::format("\nThe study (Fig. 10, 50 x 100 mm specimen, PFC3D): the largest contact force rises from {:.2f} N "
                       "to {:.2f} N ({:.2f}x) as the temperature rises, and the contact count first drops at 300 C. "
@@ -157,10 +162,12 @@ int run_heat(RunContext& ctx) {
       js += fmt::format("    {{\"T_C\": {:.6g}, \"time_s\": {:.6g}, \"T_min_K\": {:.6g}, \"T_mean_K\": {:.6g}, "
                         "\"T_max_K\": {:.6g}, \"contacts\": {}, \"force_contacts\": {}, \"max_contact_force_N\": {:.6g}, "
                         "\"mean_contact_force_N\": {:.6g}, \"bonds\": {}, \"broken_tension\": {}, \"broken_shear\": {}, "
-                        "\"thermal_steps\": {}, \"strain_increments\": {}, \"mech_steps\": {}, \"unheated\": {}}}{}\n",
+                        "\"thermal_steps\": {}, \"strain_increments\": {}, \"mech_steps\": {}, \"unheated\": {}, "
+                        "\"wall_stress_Pa\": {:.6g}}}{}\n",
                         s.target - kZeroC, s.time, s.t_min, s.t_mean, s.t_max, s.contacts, s.force_contacts,
                         s.max_contact_force, s.mean_contact_force, s.bonds, s.broken_tension, s.broken_shear,
-                        s.thermal_steps, s.strain_increments, s.mech_steps, s.unheated, k + 1 < stages.size() ? "," : "");
+                        s.thermal_steps, s.strain_increments, s.mech_steps, s.unheated, s.wall_stress,
+                        k + 1 < stages.size() ? "," : "");
     }
     js += "  ]";
     if (measure_k)
