@@ -21,11 +21,15 @@ std::string lab_summary_json(const LabOutcome& o, double seconds, int ranks) {
                          "\"E_tangent50_Pa\": {:.6g}, \"E_secant50_Pa\": {:.6g}, \"poisson\": {:.4f}, "
                          "\"cracks_tension\": {}, \"cracks_shear\": {}, \"median_unbalanced_ratio\": {:.4g}, "
                          "\"confinement_error\": {:.4g}, \"confinement_error_peak\": {:.4g}, \"steps\": {}, "
-                         "\"peak_found\": {}, \"start_stress_Pa\": {:.6g}, \"unload_steps\": {}, \"unload_broken\": {}}}",
+                         "\"peak_found\": {}, \"start_stress_Pa\": {:.6g}, \"unload_steps\": {}, \"unload_converged\": {}, "
+                         "\"unload_strain_axial\": {:.6g}, \"unload_strain_lateral\": {:.6g}, "
+                         "\"broken_before_loading\": {}}}",
                          tests.empty() ? "" : ",\n", r.sigma3, r.elastic.peak, r.elastic.peak_strain,
                          r.elastic.e_tangent, r.elastic.e_secant, r.elastic.poisson, r.cracks_tension,
                          r.cracks_shear, r.mean_ratio, r.confinement_error, r.confinement_error_peak, r.steps,
-                         r.peak_found ? "true" : "false", r.start_stress, r.unload_steps, r.unload_broken);
+                         r.peak_found ? "true" : "false", r.start_stress, r.unload_steps,
+                         r.unload_converged ? "true" : "false", r.unload_strain_axial, r.unload_strain_lateral,
+                         r.broken_before_loading);
   return fmt::format("{{\n  \"particles\": {},\n  \"porosity\": {:.6f},\n  \"bonds\": {},\n  \"locked_in_stress_Pa\": {:.6g},\n  \"tests\": [\n{}\n  ],\n"
                      "  \"mohr_coulomb\": {{\"valid\": {}, \"cohesion_Pa\": {:.6g}, \"friction_angle_deg\": {:.4f}, "
                      "\"r2\": {:.5f}}},\n  \"wall_seconds\": {:.4g},\n  \"ranks\": {}\n}}\n",

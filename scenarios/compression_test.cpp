@@ -96,10 +96,6 @@ long servo_all(Engine& e, const Container& box, const ServoParams& sp, double to
   return k;
 }
 
-double largest_wall_stress(const ContainerState& c) {
-  return std::max({std::abs(c.sigma_lateral), std::abs(c.sigma_top), std::abs(c.sigma_bottom)});
-}
-
 }  // namespace
 
 LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
@@ -112,30 +108,28 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   Progress progress(fmt::format("test {} sigma3={:.3g} MPa", test_index, sigma3 / 1e6), 0, ls.progress_seconds);
 
   // 0. A specimen carrying far more than the test's starting stress (locked in by heating
-  // between fixed walls, say) is unloaded quasi-statically by the servo first: a sudden
-  // release would shatter it, and the platens' first reading would pass for a peak.
+  // between fixed walls, say) is unloaded quasi-statically by the servo first, at the platen
+  // speed: a sudden release would shatter it, and the platens' first reading would pass for
+  // a peak. The strain it recovers is its locked-in thermal strain.
   ContainerState c0 = box.measure(e, 1.0);
-  res.start_stress = largest_wall_stress(c0);
+  res.start_stress = c0.max_abs_stress();
   const double start_target = sigma3 > 0.0 ? sigma3 : ls.seating_stress;
   if (res.start_stress > std::max(ls.release_limit, 2.0 * sigma3)) {
     log::warn("test {}: the walls carry up to {:.4g} MPa before the test (> test.release_limit {:.3g} MPa; heating "
               "between fixed walls locks stress in): servoing them down to {:.3g} MPa first",
               test_index, res.start_stress / 1e6, ls.release_limit / 1e6, start_target / 1e6);
-    bool ok = false;
-    res.unload_steps = servo_all(e, box, {start_target, ls.servo_alpha, ls.servo_vmax},
+    res.unload_steps = servo_all(e, box, {start_target, ls.servo_alpha, ls.unload_vmax},
                                  std::max(ls.confine_tol * start_target, 0.1 * ls.seating_stress), ls.unload_steps_max,
-                                 ok);
-    const GlobalStats g = e.stats();
-    res.unload_broken = (g.broken_tension - g0.broken_tension) + (g.broken_shear - g0.broken_shear);
-    log_breaks(e, test_index, cracks);
-    g0 = g;
-    const double left = largest_wall_stress(box.measure(e, 1.0));
-    log::info("test {}: unloaded to {:.4g} MPa in {} steps, {} bonds broken while unloading", test_index, left / 1e6,
-              res.unload_steps, res.unload_broken);
-    if (!ok)
+                                 res.unload_converged);
+    const ContainerState c1 = box.measure(e, 1.0);
+    res.unload_strain_axial = (c1.height - c0.height) / c0.height;
+    res.unload_strain_lateral = (c1.width - c0.width) / c0.width;
+    log::info("test {}: unloaded to {:.4g} MPa in {} steps, recovering strain {:.4g} axial, {:.4g} lateral", test_index,
+              c1.max_abs_stress() / 1e6, res.unload_steps, res.unload_strain_axial, res.unload_strain_lateral);
+    if (!res.unload_converged)
       log::warn("test {}: the unloading did not reach {:.3g} MPa within test.unload_steps_max = {} steps ({:.4g} MPa "
                 "left): the test starts from a loaded specimen", test_index, start_target / 1e6, ls.unload_steps_max,
-                left / 1e6);
+                c1.max_abs_stress() / 1e6);
   }
 
   // 1. Confinement: isotropic servo to sigma3, or remove the lateral wall for UCS (after
@@ -147,12 +141,19 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
       log::warn("test {}: the servo did not bring the walls within {:.1f} % of sigma3 = {:.3g} MPa in "
                 "test.confine_steps_max = {} steps", test_index, 100.0 * ls.confine_tol, sigma3 / 1e6,
                 ls.confine_steps_max);
-  } else {
-    c0 = box.measure(e, 1.0);  // the unloaded specimen's dimensions, while the lateral wall is there
-    box.remove_lateral(e);
   }
+  c0 = box.measure(e, 1.0);  // the dimensions the strains refer to (before the mantle goes, for UCS)
+  if (sigma3 <= 0.0) box.remove_lateral(e);
   box.stop(e);
-  if (sigma3 > 0.0) c0 = box.measure(e, 1.0);
+  // Cracks count from here: bonds broken unloading or confining are reported apart.
+  {
+    const GlobalStats g = e.stats();
+    res.broken_before_loading = (g.broken_tension - g0.broken_tension) + (g.broken_shear - g0.broken_shear);
+    log_breaks(e, test_index, cracks);
+    g0 = g;
+    if (res.unload_steps > 0)
+      log::info("test {}: {} bonds broken before the axial loading", test_index, res.broken_before_loading);
+  }
   const double h0 = c0.height, r0 = 0.5 * c0.width;
   const double area0 = std::numbers::pi * r0 * r0;
   RadialGauge gauge(e, r0, h0, rmax);
@@ -202,10 +203,11 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   }
   box.stop(e);
   res.steps = e.step_index() - start;
-  res.peak_found = peak > 2.0 * first_stress;
+  res.peak_found = past_peak;
   if (!res.peak_found)
-    log::warn("test {}: no peak: the axial stress never rose above twice its first reading ({:.4g} MPa); the reported "
-              "peak {:.4g} MPa is not a strength", test_index, first_stress / 1e6, peak / 1e6);
+    log::warn("test {}: no peak: the axial stress never rose to twice its first reading ({:.4g} MPa) and then fell "
+              "below 95 % of its largest value; the reported peak {:.4g} MPa is not a strength", test_index,
+              first_stress / 1e6, peak / 1e6);
   res.elastic = analyse_curve(res.curve);
   // Quasi-static measure: the median ratio over the pre-peak points below 90 % of the peak
   // (the cracking just before the peak is dynamic in any loading rate).

@@ -27,6 +27,7 @@ struct LoadingSettings {
   // 200 MPa of locked-in stress at once shatters it (bonds 7829 -> 3719 in 100 steps).
   double seating_stress = 1.0e5;    // [Pa] (pack.stress)
   double release_limit = 1.0e6;     // [Pa]
+  double unload_vmax = 0.01;        // [m/s] the unloading servo's speed cap (the platen speed)
   long unload_steps_max = 500000;
   long record_every = 50;
   long max_steps = 2'000'000;
@@ -45,8 +46,11 @@ struct LoadingResult {
   long steps = 0;
   double start_stress = 0;    // largest wall stress when the test began [Pa]
   long unload_steps = 0;      // servo steps spent unloading a specimen above release_limit
-  long unload_broken = 0;     // bonds broken during that unloading (not in cracks_*)
-  bool peak_found = false;    // the axial stress rose to twice its first value: the peak is a strength
+  bool unload_converged = true;            // the unloading reached its target stress
+  double unload_strain_axial = 0;          // strain the specimen recovered while unloading
+  double unload_strain_lateral = 0;        //   (expansion positive): alpha dT after fixed-wall heating
+  long broken_before_loading = 0;          // bonds broken unloading and confining (not in cracks_*)
+  bool peak_found = false;    // the stress fell below 95 % of a peak: the peak is a strength
 };
 
 // Runs one test on the specimen currently in the engine; writes curve rows to `curve`

@@ -3,6 +3,8 @@
 // z = 0, top platen at z = H, lateral cylinder of radius R about the z axis) and a
 // rectangular box (six planes, for the reference benchmarks). A container measures
 // its wall stresses and porosity and drives its walls by servo control.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/servo.hpp"
@@ -18,6 +20,9 @@ struct ContainerState {
   double porosity = 0;
   double height = 0, width = 0;  // platen separation; diameter (cylinder) or mean side (box)
   double mean_stress() const { return (2.0 * sigma_lateral + sigma_top + sigma_bottom) / 4.0; }
+  double max_abs_stress() const {
+    return std::max({std::abs(sigma_lateral), std::abs(sigma_top), std::abs(sigma_bottom)});
+  }
 };
 
 class Container {

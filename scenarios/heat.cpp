@@ -116,7 +116,7 @@ int run_heat(RunContext& ctx) {
     s0.max_contact_force = max_contact_force(e);
     s0.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
     const ContainerState cs = box.measure(e, 1.0);
-    s0.wall_stress = std::max({std::abs(cs.sigma_lateral), std::abs(cs.sigma_top), std::abs(cs.sigma_bottom)});
+    s0.wall_stress = cs.max_abs_stress();
     stages.push_back(s0);
   }
   for (double t_c : temps) {
@@ -270,6 +270,7 @@ int run_hot_compression(RunContext& ctx) {
         h.strain_increments += c.strain_increments;
         h.broken_tension += c.broken_tension;
         h.broken_shear += c.broken_shear;
+        h.wall_stress = c.wall_stress;  // what the test starts from
       };
     log::info("=== {:.0f} C ===", temps[k]);
     res.push_back(lab.run(setup.micro, curves, cracks, static_cast<int>(k) * per_t, cond));
@@ -291,14 +292,19 @@ int run_hot_compression(RunContext& ctx) {
     md += std::string("\nHeating before the tests (broken bonds are those of the heating") +
           (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | " + (cooled ? "heating + cooling" : "heating") +
           " time (h) | strain increments | bonds broken tension + shear | max contact force" + (cooled ? " hot" : "") +
-          " (N) | largest wall stress after (MPa) | bonds broken unloading before the UCS test |\n"
-          "|---|---|---|---|---|---|---|\n";
+          " (N) | largest wall stress after (MPa) | bonds broken unloading before the UCS test | strain recovered "
+          "unloading, axial / lateral |\n"
+          "|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < heat.size(); ++k) {
       const HeatingOutcome& h = heat[k];
       const LoadingResult* u = res[k].ucs();
-      md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} | {:.4g} | {} |\n", h.target - kZeroC,
+      const bool unloaded = u && u->unload_steps > 0;
+      md += fmt::format("| {:.0f} | {:.3f} | {} | {} + {} | {:.4g} | {} | {} | {} |\n", h.target - kZeroC,
                         h.time / 3600.0, h.strain_increments, h.broken_tension, h.broken_shear, h.max_contact_force,
-                        h.wall_stress / 1e6, u && u->unload_steps > 0 ? fmt::format("{}", u->unload_broken) : "-");
+                        h.thermal_steps > 0 ? fmt::format("{:.4g}", h.wall_stress / 1e6) : "-",
+                        unloaded ? fmt::format("{}", u->broken_before_loading) : "-",
+                        unloaded ? fmt::format("{:.4g} / {:.4g}", u->unload_strain_axial, u->unload_strain_lateral)
+                                 : "-");
     }
     md += "\n";
     md += kTimeMapping;

@@ -172,10 +172,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   out.max_contact_force = max_contact_force(e);
   out.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
   for (int w : heaters) out.wall_heat += walls[w].heat_flow;
-  {
-    const ContainerState cs = box.measure(e, 1.0);
-    out.wall_stress = std::max({std::abs(cs.sigma_lateral), std::abs(cs.sigma_top), std::abs(cs.sigma_bottom)});
-  }
+  out.wall_stress = box.measure(e, 1.0).max_abs_stress();
   long cold = 0;
   for (std::size_t i = 0; i < e.particles().n_owned; ++i) cold += std::abs(e.particles().temp[i] - target) > 1.0;
   out.unheated = e.comm().sum(cold);

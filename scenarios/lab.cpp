@@ -33,13 +33,18 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.seating_stress = s.pack.stress > 0.0 ? s.pack.stress : l.seating_stress;
   l.release_limit = cfg.get_double("test.release_limit", std::max(l.release_limit, 10.0 * l.seating_stress),
                                    Range::positive());
-  l.unload_steps_max = cfg.get_int("test.unload_steps_max", l.unload_steps_max, Range::non_negative());
+  if (l.release_limit <= l.seating_stress)
+    throw ConfigError(fmt::format("{}: key 'test.release_limit': {:.4g} Pa must exceed the seating stress "
+                                  "pack.stress = {:.4g} Pa that a UCS test unloads to", cfg.source(),
+                                  l.release_limit, l.seating_stress));
+  l.unload_steps_max = cfg.get_int("test.unload_steps_max", l.unload_steps_max, {1.0, std::nullopt});
   l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
   // The lateral wall must keep up with the dilation after the peak: its radial velocity is
   // -(eps_r / eps_a) v_platen D / H, and eps_r / eps_a reaches ~3 there. The old fixed 0.05 m/s
   // let sigma3 overshoot by 10 % at the peak of the 50 x 100 mm specimen at 0.075 m/s.
   const double vmax_default = std::max(l.servo_vmax, 10.0 * l.platen_velocity * s.pack.size.x() / s.pack.size.z());
   l.servo_vmax = cfg.get_double("test.servo_vmax", vmax_default, Range::positive());
+  l.unload_vmax = cfg.get_double("test.unload_vmax", l.platen_velocity, Range::positive());
   l.ratio_warn = cfg.get_double("test.ratio_warn", l.ratio_warn, Range::positive());
   l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
   s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());

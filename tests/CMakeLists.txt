@@ -64,6 +64,7 @@ foreach(case heat hot fixed)
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(heat_${case} PROPERTIES PROCESSORS 2 TIMEOUT 600)
 endforeach()
+set_tests_properties(heat_fixed PROPERTIES PROCESSORS 1)
 
 # `rockdem calibrate` on the small specimen (tests/cli/calibrate.sh): the E/UCS stage
 # converges to 2.5 %, calibrated.toml holds the result and runs.

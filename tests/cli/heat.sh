@@ -11,18 +11,18 @@
 #          breaks (6 of ~1,000 here, while cooling: 0 while heating), and the relaxations
 #          moving the particles, leave the peak within 1 % here (3.99 vs 4.01 MPa), well
 #          inside 5 % (this specimen's seed scatter is 9.5 %, tests/cli/ucs_ranks.sh);
-#   fixed - 1 rank, UCS at 25 C and after heating to 900 C between fixed walls: the walls then
-#          carry the constrained thermal stress of an isotropic elastic body, 3 K alpha dT =
-#          E alpha dT / (1 - 2 nu), with the specimen's own E and nu from its UCS test (5.94
-#          vs 5.84 MPa; 15 % allows for the tangent E_t50 and nu of a loaded specimen standing
-#          for the initial moduli, and the particles without pipes that stay cold). One rank
-#          because the radial gauge of this 757-ball specimen gives a noisy nu: the 2-rank
-#          specimen (another packing) read nu 0.34 where its locked-in 6.14 MPa implies 0.17.
-#          The UCS test unloads that stress by the servo before removing the lateral wall (a
-#          sudden release shattered a specimen holding 223 MPa), finds a real peak, and the
-#          UCS is the 25 C one within 5 % (no bond breaks while heating, ~1 % while unloading;
-#          thermal expansion is reversible): 3.92 vs 4.0 MPa (2 ranks: 4.62 vs 4.43). The 25 C
-#          test must not unload.
+#   fixed - 1 rank, UCS at 25 C and after heating to 900 C between fixed walls. The walls then
+#          hold the specimen at its cold size while it wants to be alpha dT larger; the UCS
+#          test first unloads it by the servo at the platen speed (a sudden release shattered
+#          a specimen holding 223 MPa), and what it recovers must be that free thermal strain,
+#          alpha dT = 4.9e-3 along the axis and across (10 %: the seating stress left, 0.1 of
+#          ~6 MPa, and the few balls without pipes that stay cold, 23 of 757); few bonds may
+#          break on the way (< 3 %), the test must find a real peak, and the UCS is the 25 C
+#          one within 5 % (no bond breaks while heating; thermal expansion is reversible):
+#          4.01 vs 3.99 MPa here; recovered 4.83e-3 / 4.94e-3. The 25 C test must not unload.
+#          Printed, not checked: the locked-in stress against E alpha dT / (1 - 2 nu) from the
+#          test's own E and nu (5.94 vs 5.99 MPa; on 2 ranks the radial gauge of this 757-ball
+#          specimen read nu 0.34 where 0.17 fits, too noisy to check).
 set -u
 case_=$1; rockdem=$2; mpiexec=$3; out=$4; src=$5
 fail() { echo "heat.sh $case_: $*"; exit 1; }
@@ -76,22 +76,27 @@ fixed)
   "$rockdem" run "$src/examples/hot_ucs_small.toml" \
     --set 'heat.temperatures_C=[25.0, 900.0]' --set 'heat.walls="fixed"' --set 'test.confinements=[0.0]' \
     -o "$out/fixed" > "$out/fixed.log" 2>&1 || { rc=$?; cat "$out/fixed.log"; fail "exit code $rc"; }
-  grep -E "warning|unload|test 0:" "$out/fixed.log"
+  grep -E "warning|unload|test [01]:" "$out/fixed.log"
   cat "$out/fixed/tables34.md"
-  python3 - "$out/fixed/summary.json" <<'PY' || fail "fixed-wall heating and unloading"
+  python3 - "$out/fixed/summary.json" <<'PY' || { cat "$out/fixed.log"; fail "fixed-wall heating and unloading"; }
 import json, sys
 s = json.load(open(sys.argv[1]))
 cold, hot = s["results"][0]["tests"][0], s["results"][1]["tests"][0]
+bonds = s["results"][1]["bonds"]
 alpha, dT = 5.6e-6, 875.0  # examples/hot_ucs_small.toml (Table 5); 25 -> 900 C
+free = alpha * dT
+ea, el = hot["unload_strain_axial"], hot["unload_strain_lateral"]
 e, nu = hot["E_tangent50_Pa"], hot["poisson"]
-locked = hot["start_stress_Pa"]
-theory = e * alpha * dT / (1.0 - 2.0 * nu)
 u25, u900 = cold["peak_Pa"], hot["peak_Pa"]
-print(f"locked-in {locked/1e6:.4g} MPa vs E alpha dT / (1 - 2 nu) = {theory/1e6:.4g} MPa (E {e/1e9:.4g} GPa, nu {nu:.3f}); "
-      f"unloaded in {hot['unload_steps']} steps ({hot['unload_broken']} bonds broken); UCS 25 C {u25/1e6:.4g}, "
-      f"900 C {u900/1e6:.4g} MPa, peak found {hot['peak_found']}; 25 C unload steps {cold['unload_steps']}")
-ok = abs(locked - theory) <= 0.15 * theory and hot["unload_steps"] > 0 and hot["peak_found"]
-ok = ok and abs(u900 - u25) <= 0.05 * u25 and cold["unload_steps"] == 0 and cold["peak_found"]
+print(f"locked-in {hot['start_stress_Pa']/1e6:.4g} MPa (E alpha dT / (1 - 2 nu) = {e*free/(1-2*nu)/1e6:.4g} MPa with "
+      f"E {e/1e9:.4g} GPa, nu {nu:.3f}); unloaded in {hot['unload_steps']} steps (converged {hot['unload_converged']}), "
+      f"recovered {ea:.4g} axial / {el:.4g} lateral vs alpha dT {free:.4g}; {hot['broken_before_loading']} of {bonds} "
+      f"bonds broken before loading; UCS 25 C {u25/1e6:.4g}, 900 C {u900/1e6:.4g} MPa, peaks found "
+      f"{cold['peak_found']} / {hot['peak_found']}; 25 C unload steps {cold['unload_steps']}")
+ok = hot["unload_steps"] > 0 and hot["unload_converged"] and cold["unload_steps"] == 0
+ok = ok and abs(ea - free) <= 0.1 * free and abs(el - free) <= 0.1 * free
+ok = ok and hot["broken_before_loading"] < 0.03 * bonds
+ok = ok and hot["peak_found"] and cold["peak_found"] and abs(u900 - u25) <= 0.05 * u25
 sys.exit(0 if ok else 1)
 PY
   ;;
