@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -18,6 +19,19 @@ std::vector<std::string> curve_columns() {
 
 std::vector<std::string> crack_columns() {
   return {"test", "time", "gid_a", "gid_b", "x", "y", "z", "nx", "ny", "nz", "mode", "fn", "fs", "radius"};
+}
+
+void write_breaks(Engine& e, int index, std::optional<double> time, CsvWriter& cracks) {
+  std::vector<double> mine;
+  for (const BondBreak& b : e.take_breaks())
+    mine.insert(mine.end(), {static_cast<double>(index), time.value_or(b.time), static_cast<double>(b.a),
+                             static_cast<double>(b.b), b.point.x(), b.point.y(), b.point.z(), b.normal.x(),
+                             b.normal.y(), b.normal.z(), b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs,
+                             b.radius});
+  const std::vector<double> all = gather_to_root(e.comm(), mine);
+  const std::size_t w = crack_columns().size();
+  for (std::size_t k = 0; k + w <= all.size(); k += w)
+    cracks.row(std::vector<double>(all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(k + w)));
 }
 
 namespace {
@@ -65,17 +79,6 @@ class RadialGauge {
   std::map<GlobalId, double> rho0_;
   double mean_rho0_ = 0.0;
 };
-
-void log_breaks(Engine& e, int test, CsvWriter& cracks) {
-  std::vector<double> mine;
-  for (const BondBreak& b : e.take_breaks())
-    mine.insert(mine.end(), {static_cast<double>(test), b.time, static_cast<double>(b.a), static_cast<double>(b.b),
-                             b.point.x(), b.point.y(), b.point.z(), b.normal.x(), b.normal.y(), b.normal.z(),
-                             b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs, b.radius});
-  const std::vector<double> all = gather_to_root(e.comm(), mine);
-  const std::size_t w = crack_columns().size();
-  for (std::size_t k = 0; k + w <= all.size(); k += w) cracks.row(std::vector<double>(all.begin() + k, all.begin() + k + w));
-}
 
 // Servos every wall towards sp.target until the three wall stresses are all within `tol`
 // of it (checked every 50 steps) or `steps_max` steps have passed; returns the steps taken.
@@ -149,7 +152,7 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   {
     const GlobalStats g = e.stats();
     res.broken_before_loading = (g.broken_tension - g0.broken_tension) + (g.broken_shear - g0.broken_shear);
-    log_breaks(e, test_index, cracks);
+    write_breaks(e, test_index, std::nullopt, cracks);
     g0 = g;
     if (res.unload_steps > 0)
       log::info("test {}: {} bonds broken before the axial loading", test_index, res.broken_before_loading);
@@ -187,7 +190,7 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     curve.row({static_cast<double>(test_index), sigma3, static_cast<double>(e.step_index()), e.time(), ea, sa, er,
                ea - 2.0 * er, cs.sigma_lateral, static_cast<double>(ct), static_cast<double>(csh),
                static_cast<double>(g.bonds), g.unbalanced_ratio()});
-    log_breaks(e, test_index, cracks);
+    write_breaks(e, test_index, std::nullopt, cracks);
     if (first_stress < 0) first_stress = std::max(sa, 0.0);
     if (sa > peak) {
       peak = sa;

@@ -4,6 +4,7 @@
 // rigid platens while the lateral servo holds sigma3 (triaxial) or with the lateral wall
 // removed (UCS, sigma3 = 0). Stops once the axial stress has fallen below a fraction of
 // its peak, or at a strain limit.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,9 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
 
 std::vector<std::string> curve_columns();
 std::vector<std::string> crack_columns();
+
+// Takes the engine's bond breaks since the last call and writes them to `cracks`
+// (crack_columns()) under `index`, at `time` or, without one, each break's own time. Collective.
+void write_breaks(Engine& e, int index, std::optional<double> time, CsvWriter& cracks);
 
 }  // namespace rockdem

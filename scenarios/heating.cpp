@@ -68,18 +68,6 @@ std::vector<int> heater_walls(const Container& box) {
   return w;
 }
 
-void log_breaks(Engine& e, int stage, double time, CsvWriter& cracks) {
-  std::vector<double> mine;
-  for (const BondBreak& b : e.take_breaks())
-    mine.insert(mine.end(), {static_cast<double>(stage), time, static_cast<double>(b.a), static_cast<double>(b.b),
-                             b.point.x(), b.point.y(), b.point.z(), b.normal.x(), b.normal.y(), b.normal.z(),
-                             b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs, b.radius});
-  const std::vector<double> all = gather_to_root(e.comm(), mine);
-  const std::size_t w = crack_columns().size();
-  for (std::size_t k = 0; k + w <= all.size(); k += w)
-    cracks.row(std::vector<double>(all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(k + w)));
-}
-
 // Mechanical relaxation after a strain increment; returns the steps taken.
 long relax(Engine& e, const Container& box, const HeatingSettings& hs) {
   const ServoParams sp{hs.servo_stress, hs.servo_alpha, hs.servo_vmax};
@@ -148,7 +136,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
       out.mech_steps += relax(e, box, hs);
       ++out.strain_increments;
       dt = e.thermal_timestep();  // the network changes as contacts open and close
-      if (rec) log_breaks(e, stage, t_offset + t, rec->cracks);
+      if (rec) write_breaks(e, stage, t_offset + t, rec->cracks);
     }
     if (rec && (out.thermal_steps % hs.record_every == 0 || done)) record(ts, tw);
     if (rec && std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end())
