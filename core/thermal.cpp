@@ -152,4 +152,10 @@ double pending_thermal_increment(const ParticleStore& p) {
   return m;
 }
 
+long count_pending_at_least(const ParticleStore& p, double threshold) {
+  long n = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) n += std::abs(p.temp[i] - p.temp_ref[i]) >= threshold;
+  return n;
+}
+
 }  // namespace rockdem

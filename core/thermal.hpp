@@ -94,4 +94,7 @@ double apply_ball_expansion(ParticleStore& p, double alpha, double fraction);
 // Largest |T - temp_ref| over owned particles [K].
 double pending_thermal_increment(const ParticleStore& p);
 
+// Owned particles whose |T - temp_ref| has reached `threshold` [K].
+long count_pending_at_least(const ParticleStore& p, double threshold);
+
 }  // namespace rockdem

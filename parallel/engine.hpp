@@ -131,6 +131,8 @@ class Engine {
   // temp_ref = T for every particle: the current temperatures become the stress-free state.
   void reset_thermal_reference();
   ThermalStats thermal_stats() const;  // collective
+  // Particles, over all ranks, whose pending change |T - temp_ref| has reached `threshold`.
+  long count_pending(double threshold) const;  // collective
   double thermal_time() const { return thermal_time_; }
   long thermal_steps() const { return thermal_steps_; }
 

@@ -143,4 +143,8 @@ ThermalStats Engine::thermal_stats() const {
   return s;
 }
 
+long Engine::count_pending(double threshold) const {
+  return comm_.sum(count_pending_at_least(p_, threshold));
+}
+
 }  // namespace rockdem

@@ -65,8 +65,8 @@ const char* kTimeMapping =
     "Time mapping: the lab heats at 10 C/min and holds 4 h. Conduction is simulated in physical time (the walls "
     "follow the ramp, then hold; the thermal step is the stable explicit one, about a second), which is cheap. The "
     "mechanics cannot follow in real time (its step is ~1e6 times smaller), so the thermal strains are applied "
-    "quasi-statically: each time some particle's temperature has moved by heat.strain_increment since the last "
-    "application, the strains are applied and the specimen relaxed to equilibrium (bonds checked every mechanical "
+    "quasi-statically: each time heat.strain_fraction of the particles (1 %, at least one) have moved by "
+    "heat.strain_increment since the last application, the strains are applied and the specimen relaxed to equilibrium (bonds checked every mechanical "
     "step). The hold ends when the heat flowing in from the walls has fallen to heat.settle_fraction of its peak "
     "(the specimen is then uniform) or after heat.hold_h.\n";
 

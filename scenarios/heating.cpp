@@ -19,6 +19,7 @@ HeatingSettings read_heating_settings(Config& cfg, double start_temperature, boo
   h.hold = cfg.get_double("heat.hold_h", 4.0, Range::non_negative()) * 3600.0;
   h.settle_fraction = cfg.get_double("heat.settle_fraction", h.settle_fraction, {0.0, 1.0, false, false});
   h.strain_increment = cfg.get_double("heat.strain_increment", h.strain_increment, Range::positive());
+  h.strain_fraction = cfg.get_double("heat.strain_fraction", h.strain_fraction, {0.0, 1.0, true, false});
   h.relax_steps = cfg.get_int("heat.relax_steps", h.relax_steps, Range::non_negative());
   h.relax_min = cfg.get_int("heat.relax_steps_min", h.relax_min, Range::non_negative());
   h.relax_ratio = cfg.get_double("heat.relax_ratio", h.relax_ratio, Range::positive());
@@ -98,6 +99,8 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   const int stage = static_cast<int>(std::lround(target - 273.15));
   Progress progress(fmt::format("heat to {:.0f} C", target - 273.15), 0, hs.progress_seconds);
   const GlobalStats g0 = e.stats();  // bond breaks are counted from here
+  const long strain_count =
+      std::max(1L, static_cast<long>(std::ceil(hs.strain_fraction * static_cast<double>(g0.particles))));
   double dt = e.thermal_timestep();
   log::info("heating to {:.2f} K ({:.0f} C): walls from {:.2f} K at {:.3g} K/min (ramp {:.0f} s), hold up to {:.0f} s, "
             "thermal dt {:.4g} s, walls {}", target, target - 273.15, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
@@ -131,7 +134,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     q_peak = std::max(q_peak, std::abs(q));
     const bool holding = t >= ramp;
     const bool done = holding && (t - ramp >= hs.hold || std::abs(q) <= hs.settle_fraction * q_peak);
-    if (ts.pending >= hs.strain_increment || done) {
+    if ((ts.pending >= hs.strain_increment && e.count_pending(hs.strain_increment) >= strain_count) || done) {
       e.apply_thermal_strains();
       out.mech_steps += relax(e, box, hs);
       ++out.strain_increments;

@@ -9,9 +9,10 @@
 //     ramp T_w(t) = T_0 + rate t up to the target and is then held, and Engine::thermal_step
 //     advances the particle temperatures with the stable thermal timestep. A 50 mm specimen
 //     needs ~L^2/kappa ~ 40 min to become uniform, so this is a few thousand thermal steps;
-//   - the thermal strains are applied quasi-statically: whenever some particle's pending
-//     temperature change reaches `strain_increment` (and at the end), Engine::
-//     apply_thermal_strains turns it into ball expansion and bond force, and the mechanics
+//   - the thermal strains are applied quasi-statically: whenever `strain_fraction` of the
+//     particles (at least one) have a pending temperature change of `strain_increment` (and at
+//     the end), Engine::apply_thermal_strains turns it into ball expansion and bond force,
+//     and the mechanics
 //     relaxes to equilibrium (up to relax_steps mechanical steps, stopping early below the
 //     unbalanced-force ratio relax_ratio). The mechanical steps advance the mechanical clock
 //     by microseconds: mechanics is a sequence of equilibria, not a dynamic simulation of
@@ -39,7 +40,13 @@ struct HeatingSettings {
   double rate = 10.0 / 60.0;       // furnace ramp [K/s] (10 C/min)
   double hold = 4.0 * 3600.0;      // hold at the target [s]
   double settle_fraction = 1e-3;   // the hold ends once the wall heat flow < this x its peak
-  double strain_increment = 10.0;  // [K] largest pending temperature change before strains apply
+  double strain_increment = 10.0;  // [K] pending temperature change that counts towards a strain step
+  // Share of the particles that must have reached strain_increment. Not a single particle:
+  // in a large specimen the rattlers (balls with no pipe, ~4 %) are left at the start
+  // temperature until the expansion closes a gap, then jump tens of K within seconds; under a
+  // one-particle rule each such jump forced a strain step (the 50 x 100 mm specimen took one
+  // every 1-2 thermal steps by 60 C). 0 restores the one-particle rule.
+  double strain_fraction = 0.01;
   long relax_steps = 1000;         // most mechanical steps after each strain increment
   long relax_min = 50;
   double relax_ratio = 1e-3;       // unbalanced-force ratio that ends a relaxation early

@@ -175,6 +175,27 @@ TEST_CASE("strains applied in fractions add up to the whole increment", "[heat][
   CHECK(e->thermal_stats().pending == 0.0);
 }
 
+// The heating scenario's strain trigger counts the particles that have moved a set amount,
+// so that one rattler joining the pipe network does not force a strain step by itself.
+TEST_CASE("count_pending counts the particles whose pending change reached the threshold",
+          "[heat][expansion]") {
+  auto e = std::make_unique<Engine>(Comm::world(), expansion_settings());
+  auto& p = e->particles();
+  const double dT[4] = {0.0, 9.999, 10.0, -25.0};  // K since the reference
+  for (int k = 0; k < 4; ++k) {
+    p.add_owned(k, Vec3(0.004 * k, 0.0, 0.0), 0.5e-3, kRho);  // apart: no contacts
+    p.flags[k] = kFixedVelocity;
+    p.temp[k] = 300.0;
+  }
+  e->initialize();
+  for (int k = 0; k < 4; ++k) e->particles().temp[index_of(e->particles(), k)] += dT[k];
+  CHECK(e->count_pending(10.0) == 2);  // |dT| >= 10: the last two, cooling counts too
+  CHECK(e->count_pending(5.0) == 3);
+  CHECK(e->thermal_stats().pending == Approx(25.0).epsilon(1e-12));
+  e->apply_thermal_strains();
+  CHECK(e->count_pending(1e-9) == 0);  // applied: nothing pending
+}
+
 TEST_CASE("radius growth past half the skin triggers a neighbour rebuild, so new contacts are found",
           "[heat][expansion]") {
   EngineSettings s = expansion_settings();
