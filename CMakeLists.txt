@@ -39,14 +39,13 @@ if(ROCKDEM_NATIVE)
   target_compile_options(rockdem_warnings INTERFACE -march=native)
 endif()
 
-# Version string baked into every output file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE ROCKDEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKDEM_GIT)
-  set(ROCKDEM_GIT "unknown")
-endif()
-configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rockdem_version.hpp @ONLY)
+# Version string baked into every output file, refreshed at every build (cmake/write_version.cmake).
+set(ROCKDEM_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/rockdem_version.hpp)
+set(ROCKDEM_WRITE_VERSION ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${ROCKDEM_VERSION_HEADER}
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_version.cmake)
+execute_process(COMMAND ${ROCKDEM_WRITE_VERSION})
+add_custom_target(rockdem_version COMMAND ${ROCKDEM_WRITE_VERSION} BYPRODUCTS ${ROCKDEM_VERSION_HEADER}
+                  COMMENT "git revision for the outputs")
 
 # core/: physics on rank-local arrays. No MPI, no HDF5.
 file(GLOB ROCKDEM_CORE_SRC CONFIGURE_DEPENDS core/*.cpp)
@@ -77,6 +76,8 @@ target_compile_definitions(rockdem_scenarios PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE
 
 add_executable(rockdem scenarios/main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem_scenarios CLI11::CLI11 rockdem_warnings)
+add_dependencies(rockdem_io rockdem_version)
+add_dependencies(rockdem rockdem_version)
 
 if(ROCKDEM_TESTS)
   enable_testing()
