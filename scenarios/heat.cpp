@@ -136,7 +136,7 @@ int run_heat(RunContext& ctx) {
                       e.settings().thermal.expansion, e.settings().thermal_law.name);
     md += "| T (C) | heating time (h) | T min / mean / max (C) | touching contacts | force-carrying contacts | "
           "max contact force (N) | mean contact force (N) | intact bonds | broken so far, tension + shear | "
-          "strain increments | particles without pipes | largest wall stress (MPa) |\n"
+          "strain increments | particles > 1 K from the target | largest wall stress (MPa) |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const HeatingOutcome& s : stages)
       md += fmt::format("| {:.0f} | {:.3f} | {:.1f} / {:.1f} / {:.1f} | {} | {} | {:.4g} | {:.4g} | {} | {} + {} | {} | {} | "

@@ -172,7 +172,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, out.time);
   }
   log::info("heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
-            "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles without pipes left behind), {} contacts, max contact force "
+            "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles more than 1 K from the target), {} contacts, max contact force "
             "{:.4g} N, bonds broken {} tension + {} shear, largest wall stress {:.4g} MPa",
             target - 273.15, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
             out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear,

@@ -74,7 +74,8 @@ struct HeatingOutcome {
   double mean_contact_force = 0;     // [N]
   double wall_heat = 0;              // total power from the walls at the end [W]
   double wall_stress = 0;            // largest wall stress at the end [Pa] (locked in by fixed walls)
-  long unheated = 0;                 // particles more than 1 K from the target (no pipes)
+  long unheated = 0;                 // particles more than 1 K from the target: without pipes,
+                                     // or not reached when the hold ran out
 };
 
 // Records a heating run: time-series rows (heating.csv), snapshots, crack rows.
