@@ -134,6 +134,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     q_peak = std::max(q_peak, std::abs(q));
     const bool holding = t >= ramp;
     const bool done = holding && (t - ramp >= hs.hold || std::abs(q) <= hs.settle_fraction * q_peak);
+    // The largest pending change (already reduced) screens out most steps before the counting reduction.
     if ((ts.pending >= hs.strain_increment && e.count_pending(hs.strain_increment) >= strain_count) || done) {
       e.apply_thermal_strains();
       out.mech_steps += relax(e, box, hs);
