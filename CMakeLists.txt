@@ -61,13 +61,14 @@ target_link_libraries(rockdem_parallel PUBLIC rockdem_core MPI::MPI_C PRIVATE ME
 target_compile_definitions(rockdem_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
 # io/: configuration, logging, CSV, HDF5/XDMF.
-file(GLOB ROCKDEM_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
+file(GLOB_RECURSE ROCKDEM_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
 add_library(rockdem_io STATIC ${ROCKDEM_IO_SRC})
 target_include_directories(rockdem_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB rockdem_warnings)
 
-# scenarios/: the experiments and the command line.
-file(GLOB ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)
+# scenarios/: the experiments (one file each) and the command line; scenarios/blocks/: what they are
+# built from (specimen, genesis, lab tests, furnace, config readers).
+file(GLOB_RECURSE ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)
 list(REMOVE_ITEM ROCKDEM_SCEN_SRC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/main.cpp)
 add_library(rockdem_scenarios STATIC ${ROCKDEM_SCEN_SRC})
 target_link_libraries(rockdem_scenarios PUBLIC rockdem_io PRIVATE rockdem_warnings)

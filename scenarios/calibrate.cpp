@@ -27,7 +27,7 @@
 
 #include "io/log.hpp"
 #include "io/run_info.hpp"
-#include "scenarios/lab.hpp"
+#include "scenarios/blocks/lab.hpp"
 
 namespace rockdem {
 

@@ -10,7 +10,7 @@
 #include "io/log.hpp"
 #include "io/run_info.hpp"
 #include "parallel/timing_report.hpp"
-#include "scenarios/lab.hpp"
+#include "scenarios/blocks/lab.hpp"
 
 namespace rockdem {
 

@@ -25,8 +25,8 @@
 #include "io/packing_io.hpp"
 #include "io/run_info.hpp"
 #include "parallel/timing_report.hpp"
-#include "scenarios/container.hpp"
-#include "scenarios/material_config.hpp"
+#include "scenarios/blocks/container.hpp"
+#include "scenarios/blocks/material_config.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {

@@ -4,7 +4,7 @@
 // `heat`: genesis of the bonded specimen (the Lab of scenarios/lab.cpp), the steady 1-D
 // conduction test (effective conductivity of the pipe network, diffusion length over a
 // cut), then heating from the walls to each of heat.temperatures_C in turn with the
-// furnace protocol of scenarios/heating.hpp, recording the temperature field (HDF5
+// furnace protocol of scenarios/blocks/furnace.hpp, recording the temperature field (HDF5
 // snapshots), bonds broken by thermal stress, contact counts and the largest contact force.
 //
 // `hot_compression`: for each temperature, the same bonded specimen heated to it, then the
@@ -22,8 +22,8 @@
 #include "io/log.hpp"
 #include "io/run_info.hpp"
 #include "parallel/timing_report.hpp"
-#include "scenarios/heating.hpp"
-#include "scenarios/lab.hpp"
+#include "scenarios/blocks/furnace.hpp"
+#include "scenarios/blocks/lab.hpp"
 
 namespace rockdem {
 

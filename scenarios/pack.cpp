@@ -17,9 +17,9 @@
 #include "io/run_info.hpp"
 #include "io/snapshot.hpp"
 #include "parallel/timing_report.hpp"
-#include "scenarios/container.hpp"
-#include "scenarios/pack_stages.hpp"
-#include "scenarios/progress.hpp"
+#include "scenarios/blocks/container.hpp"
+#include "scenarios/blocks/genesis.hpp"
+#include "scenarios/blocks/progress.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {

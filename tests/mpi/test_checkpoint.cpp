@@ -27,7 +27,7 @@
 #include "io/checkpointer.hpp"
 #include "io/log.hpp"
 #include "io/stop_signal.hpp"
-#include "scenarios/container.hpp"
+#include "scenarios/blocks/container.hpp"
 
 using namespace rockdem;
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@
 
 #include "core/rng.hpp"
 #include "parallel/engine.hpp"
-#include "scenarios/container.hpp"
+#include "scenarios/blocks/container.hpp"
 
 using namespace rockdem;
 

@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "io/run_info.hpp"
-#include "scenarios/pack_stages.hpp"
+#include "scenarios/blocks/genesis.hpp"
 
 using namespace rockdem;
 

@@ -12,7 +12,7 @@
 #include "core/neighbor_build.hpp"
 #include "io/config.hpp"
 #include "parallel/engine.hpp"
-#include "scenarios/material_config.hpp"
+#include "scenarios/blocks/material_config.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::Contains;

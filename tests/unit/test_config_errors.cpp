@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/config.hpp"
-#include "scenarios/engine_config.hpp"
+#include "scenarios/blocks/engine_config.hpp"
 
 using namespace rockdem;
 using Catch::Matchers::Contains;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "scenarios/lab_analysis.hpp"
+#include "scenarios/blocks/lab_analysis.hpp"
 
 using namespace rockdem;
 

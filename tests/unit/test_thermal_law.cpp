@@ -9,7 +9,7 @@
 
 #include "io/config.hpp"
 #include "parallel/engine.hpp"
-#include "scenarios/thermal_config.hpp"
+#include "scenarios/blocks/thermal_config.hpp"
 #include "test_helpers.hpp"
 
 using namespace rockdem;

@@ -1,4 +1,4 @@
-#include "scenarios/heating.hpp"
+#include "scenarios/blocks/furnace.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "io/log.hpp"
-#include "scenarios/compression_test.hpp"
-#include "scenarios/specimen_state.hpp"
+#include "scenarios/blocks/loading_test.hpp"
+#include "scenarios/blocks/specimen_state.hpp"
 
 namespace rockdem {
 

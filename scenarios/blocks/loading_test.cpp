@@ -1,4 +1,4 @@
-#include "scenarios/compression_test.hpp"
+#include "scenarios/blocks/loading_test.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "scenarios/progress.hpp"
+#include "scenarios/blocks/progress.hpp"
 
 #include <fmt/format.h>
 

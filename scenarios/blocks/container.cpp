@@ -1,4 +1,4 @@
-#include "scenarios/container.hpp"
+#include "scenarios/blocks/container.hpp"
 
 #include <algorithm>
 #include <array>

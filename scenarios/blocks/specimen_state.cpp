@@ -1,4 +1,4 @@
-#include "scenarios/specimen_state.hpp"
+#include "scenarios/blocks/specimen_state.hpp"
 
 namespace rockdem {
 

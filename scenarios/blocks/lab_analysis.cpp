@@ -1,4 +1,4 @@
-#include "scenarios/lab_analysis.hpp"
+#include "scenarios/blocks/lab_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>

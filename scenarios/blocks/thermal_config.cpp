@@ -1,4 +1,4 @@
-#include "scenarios/thermal_config.hpp"
+#include "scenarios/blocks/thermal_config.hpp"
 
 #include <map>
 

@@ -1,4 +1,4 @@
-#include "scenarios/lab.hpp"
+#include "scenarios/blocks/lab.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "io/log.hpp"
-#include "scenarios/material_config.hpp"
+#include "scenarios/blocks/material_config.hpp"
 
 namespace rockdem {
 

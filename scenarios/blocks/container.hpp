@@ -9,7 +9,7 @@
 
 #include "core/servo.hpp"
 #include "parallel/engine.hpp"
-#include "scenarios/engine_config.hpp"
+#include "scenarios/blocks/engine_config.hpp"
 
 namespace rockdem {
 

@@ -1,4 +1,4 @@
-#include "scenarios/material_config.hpp"
+#include "scenarios/blocks/material_config.hpp"
 
 #include <fmt/format.h>
 

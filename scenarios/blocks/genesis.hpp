@@ -4,8 +4,8 @@
 #include "io/checkpointer.hpp"
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
-#include "scenarios/container.hpp"
-#include "scenarios/progress.hpp"
+#include "scenarios/blocks/container.hpp"
+#include "scenarios/blocks/progress.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "io/csv.hpp"
-#include "scenarios/container.hpp"
-#include "scenarios/lab_analysis.hpp"
-#include "scenarios/progress.hpp"
+#include "scenarios/blocks/container.hpp"
+#include "scenarios/blocks/lab_analysis.hpp"
+#include "scenarios/blocks/progress.hpp"
 
 namespace rockdem {
 

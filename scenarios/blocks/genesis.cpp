@@ -1,4 +1,4 @@
-#include "scenarios/pack_stages.hpp"
+#include "scenarios/blocks/genesis.hpp"
 
 #include <cmath>
 #include <numbers>

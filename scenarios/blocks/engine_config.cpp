@@ -1,4 +1,4 @@
-#include "scenarios/engine_config.hpp"
+#include "scenarios/blocks/engine_config.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/rng.hpp"
-#include "scenarios/thermal_config.hpp"
+#include "scenarios/blocks/thermal_config.hpp"
 
 namespace rockdem {
 

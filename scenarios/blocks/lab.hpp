@@ -9,10 +9,10 @@
 #include "core/bond_params.hpp"
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
-#include "scenarios/compression_test.hpp"
-#include "scenarios/pack_stages.hpp"
+#include "scenarios/blocks/loading_test.hpp"
+#include "scenarios/blocks/genesis.hpp"
 #include "scenarios/scenario.hpp"
-#include "scenarios/specimen_state.hpp"
+#include "scenarios/blocks/specimen_state.hpp"
 
 namespace rockdem {
 
@@ -67,7 +67,7 @@ class Lab {
   Lab(RunContext& ctx, const LabSetup& setup);
   // Bond the packing with `m` and run every confinement. Curve and crack rows are tagged
   // with test numbers starting at `first_test`. `condition`, if given, treats the bonded
-  // specimen before the tests (e.g. heating it: scenarios/heating.hpp); every test starts
+  // specimen before the tests (e.g. heating it: scenarios/blocks/furnace.hpp); every test starts
   // from the conditioned state.
   using Conditioning = std::function<void(Engine&, const Container&)>;
   // `confinements`, if not empty, replaces the setup's list.

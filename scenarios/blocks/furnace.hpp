@@ -30,8 +30,8 @@
 
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
-#include "scenarios/container.hpp"
-#include "scenarios/progress.hpp"
+#include "scenarios/blocks/container.hpp"
+#include "scenarios/blocks/progress.hpp"
 
 namespace rockdem {
 
