@@ -28,6 +28,7 @@ find_package(ZLIB REQUIRED)  # CRC-32 checksums of checkpoint datasets
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # run.json, summary.json, bench.json
 
 add_library(rockdem_warnings INTERFACE)
 target_compile_options(rockdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
@@ -64,7 +65,7 @@ target_compile_definitions(rockdem_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_M
 file(GLOB_RECURSE ROCKDEM_IO_SRC CONFIGURE_DEPENDS io/*.cpp)
 add_library(rockdem_io STATIC ${ROCKDEM_IO_SRC})
 target_include_directories(rockdem_io PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB rockdem_warnings)
+target_link_libraries(rockdem_io PUBLIC rockdem_parallel tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB rockdem_warnings)
 
 # scenarios/: the experiments (one file each) and the command line; scenarios/blocks/: what they are
 # built from (specimen, genesis, lab tests, furnace, config readers).
@@ -72,8 +73,6 @@ file(GLOB_RECURSE ROCKDEM_SCEN_SRC CONFIGURE_DEPENDS scenarios/*.cpp)
 list(REMOVE_ITEM ROCKDEM_SCEN_SRC ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/main.cpp)
 add_library(rockdem_scenarios STATIC ${ROCKDEM_SCEN_SRC})
 target_link_libraries(rockdem_scenarios PUBLIC rockdem_io PRIVATE rockdem_warnings)
-# Where tools/ (plot scripts) live, for the scenarios that make plots.
-target_compile_definitions(rockdem_scenarios PRIVATE ROCKDEM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(rockdem scenarios/main.cpp)
 target_link_libraries(rockdem PRIVATE rockdem_scenarios CLI11::CLI11 rockdem_warnings)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "io/config.hpp"
 #include "rockdem_version.hpp"
@@ -38,22 +39,6 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
   std::filesystem::rename(tmp, path);
 }
 
-namespace {
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-}  // namespace
 
 void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Config& cfg,
                     const std::string& scenario, std::uint64_t seed, const std::string& command_line) {
@@ -64,12 +49,12 @@ void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Co
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[64];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  write_text_atomic(dir / "run.json",
-                    fmt::format("{{\n  \"code\": \"rockdem\",\n  \"version\": \"{}\",\n  \"git\": \"{}\",\n"
-                                "  \"scenario\": \"{}\",\n  \"config_source\": \"{}\",\n  \"seed\": {},\n"
-                                "  \"ranks\": {},\n  \"started\": \"{}\",\n  \"command\": \"{}\"\n}}\n",
-                                kVersion, kGitRevision, scenario, json_escape(cfg.source()), seed, comm.size,
-                                stamp, json_escape(command_line)));
+  const nlohmann::ordered_json info{{"code", "rockdem"},       {"version", kVersion},
+                                    {"git", kGitRevision},      {"scenario", scenario},
+                                    {"config_source", cfg.source()}, {"seed", seed},
+                                    {"ranks", comm.size},       {"started", stamp},
+                                    {"command", command_line}};
+  write_text_atomic(dir / "run.json", info.dump(2) + "\n");
 }
 
 }  // namespace rockdem

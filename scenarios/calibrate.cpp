@@ -16,7 +16,7 @@
 // sigma_c = 120 MPa, confinements 0 / 5 / 10 MPa), phi_b 75 -> 83 deg moved phi only
 // 43.4 -> 44.8 deg and cut UCS by 21 % (c - sigma tan(phi_b) falls in tension), c/sigma_c
 // 2 -> 4 and mu 0.97 -> 2 moved it by < 1.5 deg, theta_b 0.7 -> 0.5 by +2.7 deg; on 20 x 40
-// mm theta_b 0.7 -> 0.53 gave 48.7 -> 51.0 deg (notes in issue 3).
+// mm theta_b 0.7 -> 0.53 gave 48.7 -> 51.0 deg.
 // Writes calibration.csv (every iteration), calibration.md (the final table in the layout
 // of the study's Table 1) and calibrated.toml (a `compression` scenario with the result).
 #include <algorithm>
@@ -28,6 +28,7 @@
 #include "io/log.hpp"
 #include "io/run_info.hpp"
 #include "scenarios/blocks/lab.hpp"
+#include "scenarios/blocks/study_reference.hpp"
 
 namespace rockdem {
 
@@ -36,8 +37,8 @@ namespace {
 enum class PhiLever { kCohesionRatio, kBondFrictionAngle, kFriction, kBondedFraction };
 
 struct Targets {
-  double e = 26.64e9, ucs = 58.72e6, phi = 51.14;  // Pan et al. (2024), Table 1 (lab)
-  double nu = 0.0;                                 // 0: not a target
+  double e = 0, ucs = 0, phi = 0;  // default: the study's Table 1 (lab), data/pan2024_reference.toml
+  double nu = 0.0;                 // 0: not a target
   double tol = 0.05;
   int max_iterations = 8;
   PhiLever lever = PhiLever::kBondedFraction;
@@ -46,9 +47,17 @@ struct Targets {
 
 Targets read_targets(Config& cfg) {
   Targets t;
-  t.e = cfg.get_double("calibrate.E", t.e, Range::positive());
-  t.ucs = cfg.get_double("calibrate.UCS", t.ucs, Range::positive());
-  t.phi = cfg.get_double("calibrate.friction_angle", t.phi, {0.0, 90.0, false, false});
+  // The study's lab values (Table 1) are read only for a target left to its default.
+  const auto or_table1 = [&](std::string_view key, auto value) {
+    return cfg.has(key) ? 0.0 : value(study_reference().table1);
+  };
+  t.e = cfg.get_double("calibrate.E", or_table1("calibrate.E", [](auto& r) { return r.e_gpa.lab * 1e9; }),
+                       Range::positive());
+  t.ucs = cfg.get_double("calibrate.UCS", or_table1("calibrate.UCS", [](auto& r) { return r.ucs_mpa.lab * 1e6; }),
+                         Range::positive());
+  t.phi = cfg.get_double("calibrate.friction_angle",
+                         or_table1("calibrate.friction_angle", [](auto& r) { return r.friction_angle_deg.lab; }),
+                         {0.0, 90.0, false, false});
   t.nu = cfg.get_double("calibrate.poisson", 0.0, {0.0, 0.5, true, false});
   t.tol = cfg.get_double("calibrate.tolerance", t.tol, Range::positive());
   t.max_iterations = static_cast<int>(cfg.get_int("calibrate.max_iterations", t.max_iterations, {1.0, 100.0}));
@@ -144,11 +153,10 @@ int run_calibrate(RunContext& ctx) {
   if (tg.lever == PhiLever::kBondedFraction && setup.micro.bond.mode != ThetaMode::kBondedFraction)
     throw ConfigError(fmt::format("{}: key 'calibrate.phi_lever' = \"bonded_fraction\": needs bond.theta_b_mode = "
                                   "\"bonded_fraction\"", cfg.source()));
-  cfg.check_unknown();
   if (setup.confinements.size() < 2 || setup.confinements.front() != 0.0)
     throw ConfigError(fmt::format("{}: key 'test.confinements': calibration needs 0 (UCS) first and at least one "
                                   "confinement > 0 (friction angle)", cfg.source()));
-  write_run_info(ctx.comm, ctx.out, cfg, "calibrate", ctx.seed, ctx.command_line);
+  const ScenarioRun run(ctx, "calibrate");
   const auto t_start = std::chrono::steady_clock::now();
   Lab lab(ctx, setup);
   CsvWriter curves((ctx.out / "curves.csv").string(), curve_columns(), ctx.comm.root());
@@ -255,6 +263,7 @@ int run_calibrate(RunContext& ctx) {
   }
   m = best_m;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  run.write_timing(lab.engine(), seconds, lab.engine().step_index());
   if (ctx.comm.root()) {
     const Measured x = measure(best);
     std::string md = fmt::format("Calibration {} after {} iteration(s) (tolerance {:.1f} %), {} particles, {} ranks, {:.0f} s.\n\n",
@@ -270,7 +279,7 @@ int run_calibrate(RunContext& ctx) {
                       "sigma_c = {:.4g} Pa, c = {:.4g} Pa, phi_b = {:.3g} deg (mu = {:.3g}, theta_b = {:.3g}).\n",
                       m.emod, m.bond.emod, m.kratio, m.bond.kratio, m.bond.ten, m.bond.coh, m.bond.fa_deg, m.fric,
                       m.bond.theta);
-    write_text_atomic(ctx.out / "calibration.md", md);
+    run.write_text("calibration.md", md);
     log::info("\n{}", md);
     // A ready-to-run scenario with the parameters of the best iteration.
     Config out = cfg;
@@ -288,12 +297,12 @@ int run_calibrate(RunContext& ctx) {
     out.set(fmt::format("bond.friction_angle={:.6g}", m.bond.fa_deg));
     out.set(fmt::format("bond.theta_b={:.6g}", m.bond.theta));
     out.set(fmt::format("contact.fric={:.6g}", m.fric));
-    write_text_atomic(ctx.out / "calibrated.toml",
+    run.write_text("calibrated.toml",
                       fmt::format("# written by rockdem calibrate from {}\n{}\n", cfg.source(), out.text()));
-    write_text_atomic(ctx.out / "summary.json", lab_summary_json(best, seconds, ctx.comm.size));
-    plot_compression(ctx.out);
+    run.write_json("summary.json", lab_summary(best, seconds, ctx.comm.size));
+    run.plot("plot_compression.py", "stress_strain.png");
   }
-  return converged ? 0 : 3;
+  return run.finish(converged ? 0 : 3);
 }
 
 }  // namespace rockdem

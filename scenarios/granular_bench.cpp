@@ -23,10 +23,9 @@
 #include "core/timestep.hpp"
 #include "io/log.hpp"
 #include "io/packing_io.hpp"
-#include "io/run_info.hpp"
-#include "parallel/timing_report.hpp"
 #include "scenarios/blocks/container.hpp"
 #include "scenarios/blocks/material_config.hpp"
+#include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {
@@ -103,8 +102,7 @@ int run_granular_bench(RunContext& ctx) {
     es.thermal.couple_every = 1;
     es.thermal.couple_expansion = false;
   }
-  cfg.check_unknown();
-  write_run_info(ctx.comm, ctx.out, cfg, "granular_bench", ctx.seed, ctx.command_line);
+  const ScenarioRun run(ctx, "granular_bench");
 
   const double rss0 = peak_rss_bytes();
   Engine e(ctx.comm, es);
@@ -141,27 +139,25 @@ int run_granular_bench(RunContext& ctx) {
   ctx.comm.barrier();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = ctx.comm.sum(process_cpu_seconds() - cpu0);  // over the ranks
-  const std::string table = timing_report(e, secs, steps);
   const double rss = ctx.comm.sum(peak_rss_bytes() - rss0);
   const double rate = static_cast<double>(n) * steps / secs;
   // Halo and balance figures for a weak-scaling model: per-rank owned and ghost counts,
   // bytes exchanged per step (forward + reverse), neighbour ranks, loop-time imbalance.
   const HaloStats hs = e.halo_stats();
   const auto spread = [&](double v) {
-    return fmt::format("{{\"min\": {:.6g}, \"avg\": {:.6g}, \"max\": {:.6g}}}", ctx.comm.min(v),
-                       ctx.comm.sum(v) / ctx.comm.size, ctx.comm.max(v));
+    return Json{{"min", ctx.comm.min(v)}, {"avg", ctx.comm.sum(v) / ctx.comm.size}, {"max", ctx.comm.max(v)}};
   };
   const double busy = e.timers().seconds(Phase::kContact) + e.timers().seconds(Phase::kIntegrate) +
                       e.timers().seconds(Phase::kNeigh);
-  const std::string halo_json = fmt::format(
-      "\"owned\": {}, \"ghosts\": {}, \"bytes_per_step\": {}, \"neighbor_ranks\": {}, \"busy_seconds\": {}",
-      spread(static_cast<double>(e.particles().n_owned)), spread(static_cast<double>(hs.ghosts)),
-      spread(8.0 * static_cast<double>(hs.sent_per_step + hs.reduced_per_step)), spread(static_cast<double>(hs.neighbors)),
-      spread(busy));
+  Json halo{{"owned", spread(static_cast<double>(e.particles().n_owned))},
+            {"ghosts", spread(static_cast<double>(hs.ghosts))},
+            {"bytes_per_step", spread(8.0 * static_cast<double>(hs.sent_per_step + hs.reduced_per_step))},
+            {"neighbor_ranks", spread(static_cast<double>(hs.neighbors))},
+            {"busy_seconds", spread(busy)}};
   const ThermalStats ts = e.thermal_stats();  // collective
   const GlobalStats gs = e.stats();            // collective
+  run.write_timing(e, secs, steps);
   if (ctx.comm.root()) {
-    log::info("{}", table);
     if (paired && n_blocks[0] > 0 && n_blocks[1] > 0) {
       const double off = t_blocks[0] / n_blocks[0], on = t_blocks[1] / n_blocks[1];
       log::info("W3 paired: mechanics alone {:.6g} s/step, with conduction {:.6g} s/step ({} + {} steps in blocks of "
@@ -173,18 +169,26 @@ int run_granular_bench(RunContext& ctx) {
     if (bonded)
       log::info("W2 bonds: {} installed, {} intact, {} broken ({} tension, {} shear)", bonds, gs.bonds,
                 gs.broken_tension + gs.broken_shear, gs.broken_tension, gs.broken_shear);
-    const std::string bond_json =
-        bonded ? fmt::format(", \"bonds_installed\": {}, \"bonds_intact\": {}, \"bonds_broken\": {}", bonds, gs.bonds,
-                             gs.broken_tension + gs.broken_shear)
-               : std::string();
-    const std::string json = fmt::format(
-        "{{\"code\": \"rockdem\", \"workload\": \"{}\", \"particles\": {}, \"steps\": {}, \"ranks\": {}, "
-        "\"seconds\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"per_core\": {:.6g}, "
-        "\"bytes_per_particle\": {:.1f}, \"rebuilds\": {}, \"cpu_seconds\": {:.6g}, \"skin\": {:.6g}, "
-        "\"kinetic_J\": {:.6g}, {}{}}}\n",
-        workload, n, steps, ctx.comm.size, secs, rate, rate / ctx.comm.size, rss / n, e.counters().rebuilds, cpu,
-        e.settings().skin, gs.kinetic, halo_json, bond_json);
-    write_text_atomic(ctx.out / "bench.json", json);
+    Json js{{"code", "rockdem"},
+            {"workload", workload},
+            {"particles", n},
+            {"steps", steps},
+            {"ranks", ctx.comm.size},
+            {"seconds", secs},
+            {"particle_steps_per_s", rate},
+            {"per_core", rate / ctx.comm.size},
+            {"bytes_per_particle", rss / n},
+            {"rebuilds", e.counters().rebuilds},
+            {"cpu_seconds", cpu},
+            {"skin", e.settings().skin},
+            {"kinetic_J", gs.kinetic}};
+    js.update(halo);
+    if (bonded) {
+      js["bonds_installed"] = bonds;
+      js["bonds_intact"] = gs.bonds;
+      js["bonds_broken"] = gs.broken_tension + gs.broken_shear;
+    }
+    run.write_json("bench.json", js);
     log::info("{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle, "
               "{:.4g} ms CPU per step", workload, n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n,
               1e3 * cpu / steps);

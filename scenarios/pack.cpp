@@ -14,12 +14,11 @@
 #include "io/csv.hpp"
 #include "io/log.hpp"
 #include "io/packing_io.hpp"
-#include "io/run_info.hpp"
 #include "io/snapshot.hpp"
-#include "parallel/timing_report.hpp"
 #include "scenarios/blocks/container.hpp"
 #include "scenarios/blocks/genesis.hpp"
 #include "scenarios/blocks/progress.hpp"
+#include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/scenario.hpp"
 
 namespace rockdem {
@@ -44,7 +43,7 @@ int run_pack(RunContext& ctx) {
                                         sum.scenario));
     check_restart_config(restart_path, sum.config_toml, cfg.resolved_toml());
   }
-  write_run_info(ctx.comm, ctx.out, cfg, "pack", ctx.seed, ctx.command_line);
+  const ScenarioRun run(ctx, "pack");
 
   es.domain = Box{};
   es.radius_hint = spec.radius_max;
@@ -84,8 +83,7 @@ int run_pack(RunContext& ctx) {
   ck.start(e);
   PackResult res = run_pack_stages(e, box, spec, ps, scale0, seed, rec, snaps, &ck, from);
   if (res.stopped) {
-    const std::string table = timing_report(e, rec.elapsed(), e.step_index());
-    if (ctx.comm.root()) write_text_atomic(ctx.out / "timing.txt", table);
+    run.write_timing(e, rec.elapsed(), e.step_index());
     log::info("pack: stopped on {} at step {} (t = {:.6g} s); checkpoint {}", ck.stop_reason(), e.step_index(),
               e.time(), ck.last_path());
     log::info("pack: continue with: rockdem run <the same file> --restart latest   (exit code {})", kExitStopped);
@@ -100,28 +98,27 @@ int run_pack(RunContext& ctx) {
     const double lo[3] = {bb.lo.x(), bb.lo.y(), bb.lo.z()}, hi[3] = {bb.hi.x(), bb.hi.y(), bb.hi.z()};
     write_lammps_data(ctx.comm, e.particles(), (ctx.out / "packing.lammps").string(), spec.density, lo, hi);
   }
-  const std::string table = timing_report(e, loop, e.step_index());
+  run.write_timing(e, loop, e.step_index());
   const GlobalStats g = e.stats();
   const ContainerState cs = box.measure(e, g.ball_volume);
-  if (ctx.comm.root()) {
-    log::info("{}", table);
-    write_text_atomic(ctx.out / "timing.txt", table);
-    write_text_atomic(ctx.out / "summary.json",
-                      fmt::format("{{\n  \"particles\": {},\n  \"porosity\": {:.6f},\n  \"coordination\": {:.4f},\n"
-                                  "  \"mean_stress_Pa\": {:.6g},\n  \"sigma_lateral_Pa\": {:.6g},\n"
-                                  "  \"sigma_top_Pa\": {:.6g},\n  \"sigma_bottom_Pa\": {:.6g},\n"
-                                  "  \"unbalanced_ratio\": {:.4g},\n  \"converged\": {},\n  \"steps\": {},\n"
-                                  "  \"simulated_time_s\": {:.6g},\n  \"wall_seconds\": {:.4g},\n  \"ranks\": {}\n}}\n",
-                                  g.particles, cs.porosity, g.coordination(), cs.mean_stress(), cs.sigma_lateral,
-                                  cs.sigma_top, cs.sigma_bottom, g.unbalanced_ratio(), res.converged ? "true" : "false",
-                                  e.step_index(), e.time(), loop, ctx.comm.size));
-  }
+  run.write_json("summary.json", Json{{"particles", g.particles},
+                                      {"porosity", cs.porosity},
+                                      {"coordination", g.coordination()},
+                                      {"mean_stress_Pa", cs.mean_stress()},
+                                      {"sigma_lateral_Pa", cs.sigma_lateral},
+                                      {"sigma_top_Pa", cs.sigma_top},
+                                      {"sigma_bottom_Pa", cs.sigma_bottom},
+                                      {"unbalanced_ratio", g.unbalanced_ratio()},
+                                      {"converged", res.converged},
+                                      {"steps", e.step_index()},
+                                      {"simulated_time_s", e.time()},
+                                      {"wall_seconds", loop},
+                                      {"ranks", ctx.comm.size}});
   log::info("pack: porosity {:.4f}, coordination {:.3f}, mean stress {:.4g} Pa (target {:.4g}), unbalanced ratio {:.2e}{}",
             cs.porosity, g.coordination(), cs.mean_stress(), ps.stress, g.unbalanced_ratio(),
             res.converged ? "" : "  (NOT converged within the step limits)");
   if (cks.at_end) ck.write(e, PackPosition{4, 0, 0, res.converged}.to_state(scale0), "end");
-  log::info("results in {}", ctx.out.string());
-  return 0;
+  return run.finish();
 }
 
 }  // namespace rockdem

@@ -6,7 +6,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 packages=(build-essential cmake pkg-config git
           libopenmpi-dev openmpi-bin libeigen3-dev libhdf5-openmpi-dev libmetis-dev
-          catch2 libfmt-dev libtomlplusplus-dev libcli11-dev zlib1g-dev
+          catch2 libfmt-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
           python3-matplotlib)  # plots (PNG) of lab tests
 missing=()
 for p in "${packages[@]}"; do

@@ -12,6 +12,15 @@
 
 namespace rockdem {
 
+const char* const kFurnaceTimeMapping =
+    "Time mapping: the lab heats at 10 C/min and holds 4 h. Conduction is simulated in physical time (the walls "
+    "follow the ramp, then hold; the thermal step is the stable explicit one, about a second), which is cheap. The "
+    "mechanics cannot follow in real time (its step is ~1e6 times smaller), so the thermal strains are applied "
+    "quasi-statically: each time heat.strain_fraction of the particles (1 %, at least one) have moved by "
+    "heat.strain_increment since the last application, the strains are applied and the specimen relaxed to equilibrium (bonds checked every mechanical "
+    "step). The hold ends when the heat flowing in from the walls has fallen to heat.settle_fraction of its peak "
+    "(the specimen is then uniform) or after heat.hold_h.\n";
+
 HeatingSettings read_heating_settings(Config& cfg, double start_temperature, bool default_servo) {
   HeatingSettings h;
   h.start = start_temperature;
@@ -96,14 +105,14 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   HeatingOutcome out;
   out.target = target;
   const double t_offset = rec ? rec->time_offset : 0.0;
-  const int stage = static_cast<int>(std::lround(target - 273.15));
-  Progress progress(fmt::format("heat to {:.0f} C", target - 273.15), 0, hs.progress_seconds);
+  const int stage = static_cast<int>(std::lround(target - kZeroCelsius));
+  Progress progress(fmt::format("heat to {:.0f} C", target - kZeroCelsius), 0, hs.progress_seconds);
   const GlobalStats g0 = e.stats();  // bond breaks are counted from here
   const long strain_count =
       std::max(1L, static_cast<long>(std::ceil(hs.strain_fraction * static_cast<double>(g0.particles))));
   double dt = e.thermal_timestep();
   log::info("heating to {:.2f} K ({:.0f} C): walls from {:.2f} K at {:.3g} K/min (ramp {:.0f} s), hold up to {:.0f} s, "
-            "thermal dt {:.4g} s, walls {}", target, target - 273.15, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
+            "thermal dt {:.4g} s, walls {}", target, target - kZeroCelsius, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
             hs.servo_walls ? fmt::format("servo at {:.3g} Pa", hs.servo_stress) : std::string("fixed"));
   box.stop(e);
   double t = 0.0, q_peak = 0.0;
@@ -175,7 +184,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   log::info("heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
             "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles more than 1 K from the target), {} contacts, max contact force "
             "{:.4g} N, bonds broken {} tension + {} shear, largest wall stress {:.4g} MPa",
-            target - 273.15, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
+            target - kZeroCelsius, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
             out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear,
             out.wall_stress / 1e6);
   return out;

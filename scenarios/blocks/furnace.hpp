@@ -35,6 +35,11 @@
 
 namespace rockdem {
 
+inline constexpr double kZeroCelsius = 273.15;  // [K]
+
+// How the furnace protocol maps the lab's hours onto simulated time (markdown paragraph).
+extern const char* const kFurnaceTimeMapping;
+
 struct HeatingSettings {
   double start = 298.15;           // specimen and wall temperature at the start [K]
   double rate = 10.0 / 60.0;       // furnace ramp [K/s] (10 C/min)

@@ -7,6 +7,7 @@
 
 #include "io/log.hpp"
 #include "scenarios/blocks/material_config.hpp"
+#include "scenarios/blocks/study_reference.hpp"
 
 namespace rockdem {
 
@@ -165,26 +166,68 @@ LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, 
 }
 
 namespace {
-// Table 1 of Pan et al. (2024): lab and the authors' PFC3D values at room temperature.
-constexpr double kLabE = 26.64e9, kLabUcs = 58.72e6, kLabPhi = 51.14;
-constexpr double kPaperE = 26.63e9, kPaperUcs = 59.69e6, kPaperPhi = 52.14;
 std::string pct(double sim, double ref) { return fmt::format("{:+.1f} %", 100.0 * (sim - ref) / ref); }
 }  // namespace
 
+std::string specimen_description(const LabSetup& s, long particles) {
+  const double r_mean = 0.5 * (s.spec.radius_min + s.spec.radius_max);
+  return fmt::format("Specimen {:.0f} x {:.0f} mm ({}), {} particles of radii {:.3g}-{:.3g} mm: height / mean radius = "
+                     "{:.0f} (the study's size rule asks L/R >= 125 for size-independent macro-properties; the "
+                     "study's 50 x 100 mm specimen has L/R ~ 150).",
+                     s.pack.size.x() * 1e3, s.pack.size.z() * 1e3,
+                     s.pack.shape == Container::Shape::kCylinder ? "cylinder" : "box", particles,
+                     s.spec.radius_min * 1e3, s.spec.radius_max * 1e3, s.pack.size.z() / r_mean);
+}
+
 std::string table1_markdown(const LabOutcome& o) {
+  const StudyTable1& t = study_reference().table1;
   std::string t1 = "| quantity | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab |\n|---|---|---|---|---|\n";
   if (const LoadingResult* u = o.ucs()) {
-    t1 += fmt::format("| E (GPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", kLabE / 1e9, kPaperE / 1e9,
-                      u->elastic.e_tangent / 1e9, pct(u->elastic.e_tangent, kLabE));
-    t1 += fmt::format("| UCS (MPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", kLabUcs / 1e6, kPaperUcs / 1e6,
-                      u->elastic.peak / 1e6, pct(u->elastic.peak, kLabUcs));
+    t1 += fmt::format("| E (GPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", t.e_gpa.lab, t.e_gpa.pfc3d,
+                      u->elastic.e_tangent / 1e9, pct(u->elastic.e_tangent / 1e9, t.e_gpa.lab));
+    t1 += fmt::format("| UCS (MPa) | {:.2f} | {:.2f} | {:.2f} | {} |\n", t.ucs_mpa.lab, t.ucs_mpa.pfc3d,
+                      u->elastic.peak / 1e6, pct(u->elastic.peak / 1e6, t.ucs_mpa.lab));
     t1 += fmt::format("| Poisson ratio | - | - | {:.3f} | - |\n", u->elastic.poisson);
   }
   if (o.mc.valid)
     t1 += fmt::format("| friction angle (deg) | {:.2f} | {:.2f} | {:.2f} | {} |\n| cohesion (MPa) | - | - | {:.2f} | - |\n",
-                      kLabPhi, kPaperPhi, o.mc.friction_angle_deg, pct(o.mc.friction_angle_deg, kLabPhi),
-                      o.mc.cohesion / 1e6);
+                      t.friction_angle_deg.lab, t.friction_angle_deg.pfc3d, o.mc.friction_angle_deg,
+                      pct(o.mc.friction_angle_deg, t.friction_angle_deg.lab), o.mc.cohesion / 1e6);
   return t1;
+}
+
+Json lab_summary(const LabOutcome& o, double seconds, int ranks) {
+  Json tests = Json::array();
+  for (const LoadingResult& r : o.tests)
+    tests.push_back({{"sigma3_Pa", r.sigma3},
+                     {"peak_Pa", r.elastic.peak},
+                     {"peak_strain", r.elastic.peak_strain},
+                     {"E_tangent50_Pa", r.elastic.e_tangent},
+                     {"E_secant50_Pa", r.elastic.e_secant},
+                     {"poisson", r.elastic.poisson},
+                     {"cracks_tension", r.cracks_tension},
+                     {"cracks_shear", r.cracks_shear},
+                     {"median_unbalanced_ratio", r.mean_ratio},
+                     {"confinement_error", r.confinement_error},
+                     {"confinement_error_peak", r.confinement_error_peak},
+                     {"steps", r.steps},
+                     {"peak_found", r.peak_found},
+                     {"start_stress_Pa", r.start_stress},
+                     {"unload_steps", r.unload_steps},
+                     {"unload_converged", r.unload_converged},
+                     {"unload_strain_axial", r.unload_strain_axial},
+                     {"unload_strain_lateral", r.unload_strain_lateral},
+                     {"broken_before_loading", r.broken_before_loading}});
+  return {{"particles", o.particles},
+          {"porosity", o.porosity},
+          {"bonds", o.bonds},
+          {"locked_in_stress_Pa", o.locked_in_stress},
+          {"tests", tests},
+          {"mohr_coulomb",
+           {{"valid", o.mc.valid}, {"cohesion_Pa", o.mc.cohesion}, {"friction_angle_deg", o.mc.friction_angle_deg},
+            {"r2", o.mc.r2}}},
+          {"wall_seconds", seconds},
+          {"ranks", ranks}};
 }
 
 }  // namespace rockdem

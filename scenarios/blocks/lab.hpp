@@ -10,6 +10,7 @@
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
 #include "scenarios/blocks/loading_test.hpp"
+#include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/blocks/genesis.hpp"
 #include "scenarios/scenario.hpp"
 #include "scenarios/blocks/specimen_state.hpp"
@@ -104,10 +105,12 @@ class Lab {
   void genesis(double material_emod);
 };
 
+// One sentence on the specimen's resolution (size, particle count, radii, the study's L/R rule).
+std::string specimen_description(const LabSetup& s, long particles);
 // The study's Table 1 layout (markdown): quantity | lab | Pan et al. | rockdem | error.
 std::string table1_markdown(const LabOutcome& o);
-// summary.json of a lab session, and the stress-strain plot (tools/plot_compression.py).
-std::string lab_summary_json(const LabOutcome& o, double seconds, int ranks);
-void plot_compression(const std::filesystem::path& out);
+// The summary of a lab session (summary.json of `compression` and `calibrate`, one entry
+// per temperature in `hot_compression`).
+Json lab_summary(const LabOutcome& o, double seconds, int ranks);
 
 }  // namespace rockdem
