@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""W1 granular benchmark (shared/benchmarks.md): rockdem against LAMMPS and LIGGGHTS.
+"""W1 granular benchmark (benchmarks/README.md): rockdem against LAMMPS and LIGGGHTS.
 
 Makes the W1 packing once with `rockdem run benchmarks/w1_pack.toml` (cached under
 benchmarks/out/w1_cache/), then for each repeat and each rank count runs rockdem
@@ -11,7 +11,7 @@ Builds nothing: expects build/rockdem. Standard library only. Benchmarks are nev
 the test suite. See benchmarks/README.md.
 
     python3 benchmarks/run_w1.py                 # ~100k spheres, ranks 1 and 2, 5 repeats
-    python3 benchmarks/run_w1.py --small         # benchmarks.md's 50,653 spheres
+    python3 benchmarks/run_w1.py --small         # the 50,653-sphere packing
     python3 benchmarks/run_w1.py --repeats 1 --steps 200 --ranks 1   # smoke test
 """
 import argparse
@@ -42,7 +42,7 @@ LIGGGHTS = shutil.which("liggghts") or "/usr/bin/liggghts"
 GNU_TIME = "/usr/bin/time"
 
 # Cube side [m] and the porosity target of the radius expansion. The default is the ~100k
-# sphere packing; --small reproduces benchmarks.md's 37^3 = 50,653 spheres exactly.
+# sphere packing; --small gives the reference 37^3 = 50,653 spheres exactly.
 SIZES = {"default": (0.0595, 0.368), "small": (0.047198, 0.37001)}
 CODES = ("rockdem", "LAMMPS", "LIGGGHTS")
 FLOAT = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
@@ -555,7 +555,7 @@ def add_common_args(ap, w, pack_ranks_help, wait_idle_help, retries_help):
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats per code and rank count (5)")
     ap.add_argument("--steps", type=int, default=2000, help="timed steps per run (2000)")
     ap.add_argument("--ranks", default="1,2", help="comma-separated MPI rank counts (1,2)")
-    ap.add_argument("--small", action="store_true", help="benchmarks.md's 50,653 spheres (47.198 mm cube)")
+    ap.add_argument("--small", action="store_true", help="the 50,653-sphere packing (47.198 mm cube)")
     ap.add_argument("--skip-peers", action="store_true", help="run rockdem only")
     ap.add_argument("--pack-ranks", type=int, default=2, help=pack_ranks_help)
     ap.add_argument("--cache", default=str(HERE / "out" / "w1_cache"), help="packing cache and run folders")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""W2 bonded benchmark (shared/benchmarks.md): rockdem against LAMMPS.
+"""W2 bonded benchmark (benchmarks/README.md): rockdem against LAMMPS.
 
 Reuses the W1 packing that benchmarks/run_w1.py caches under benchmarks/out/w1_cache/ (makes
 it if missing, with run_w1's own code), bonds every ball-ball pair within 1.05 (r_i + r_j) and

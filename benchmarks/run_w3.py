@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""W3 conduction benchmark (shared/benchmarks.md): W1 plus heat conduction, rockdem against LIGGGHTS.
+"""W3 conduction benchmark (benchmarks/README.md): W1 plus heat conduction, rockdem against LIGGGHTS.
 
 Reuses the W1 packing that benchmarks/run_w1.py caches under benchmarks/out/w1_cache/ (makes
 it if missing, with run_w1's own code), sets the bottom half (z < side/2) to 600 K and the top
@@ -14,8 +14,8 @@ half to 300 K, and times, interleaved, at each rank count:
                machine load, robust to other processes on a shared machine
   LIGGGHTS W3  benchmarks/w3_liggghts.in (fix heat/gran/conduction, overlap contact area)
 It reports the median particle-steps/s of the stepping loop, the cost of conduction relative
-to mechanics alone, t(W3)/t(W1) - 1 per code (benchmarks.md: LIGGGHTS ~1.4x; rockdem's aim
-under 10 %), rockdem's Heat phase share from its timing table, rockdem/LIGGGHTS on W3, and
+to mechanics alone, t(W3)/t(W1) - 1 per code (benchmarks/README.md: LIGGGHTS ~1.4x; rockdem's
+aim under 3 % of a step), rockdem's Heat phase share from its timing table, rockdem/LIGGGHTS on W3, and
 that the mean temperature (heat) is conserved by both (adiabatic walls).
 
 The two codes' conductance laws differ (PFC pipe G = 1/(eta L) against LIGGGHTS's
@@ -193,7 +193,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--ranks", default="1,2")
-    ap.add_argument("--small", action="store_true", help="benchmarks.md's 50,653 spheres")
+    ap.add_argument("--small", action="store_true", help="the 50,653-sphere packing")
     ap.add_argument("--tiny", action="store_true", help="the 64-sphere baseline input (smoke test of the script)")
     ap.add_argument("--skip-peers", action="store_true", help="rockdem only")
     ap.add_argument("--pack-ranks", type=int, default=2)

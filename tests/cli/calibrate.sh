@@ -11,8 +11,8 @@
 #    accepts it as a `compression` scenario (a short run);
 #  - calibration.md and calibration.csv exist with one stage-2 row and a friction angle
 #    between 30 and 70 deg (a real Mohr-Coulomb fit from two tests);
-#  - the lateral servo held the 5 MPa confinement within 1 % (issue 3's bar) up to the peak
-#    of that triaxial (curves.csv, every recorded point after the first two).
+#  - the lateral servo held the 5 MPa confinement within 1 % (docs/physics.md §15.7) up to
+#    the peak of that triaxial (curves.csv, every recorded point after the first two).
 # ~60 s on one core.
 set -u
 rockdem=$1; out=$2/calibrate; src=$3

@@ -6,7 +6,7 @@
 #
 # Why the tolerances are so wide: the genesis (radius growth, settling, servo) is dynamic, so
 # 1 and 2 ranks sum forces in another order, part at round-off and end in another packing,
-# as another seed would give (README, "other rank count"). The 2-rank result is reproducible
+# as another seed would give (docs/checkpoints.md, "On another rank count"). The 2-rank result is reproducible
 # run to run (identical curves.csv), but the pair below is two draws from the seed
 # distribution. Measured on this specimen (757 particles), UCS only, default test settings:
 #
