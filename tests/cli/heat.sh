@@ -14,8 +14,8 @@
 #   fixed - 1 rank, UCS at 25 C and after heating to 900 C between fixed walls. The walls then
 #          hold the specimen at its cold size while it wants to be alpha dT larger; the UCS
 #          test first unloads it by the servo at the platen speed (a sudden release shatters
-#          a specimen holding 223 MPa: validation/hot_fixed_900), and what it recovers must be that free thermal strain,
-#          alpha dT = 4.9e-3 along the axis and across (10 %: the seating stress left, 0.1 of
+#          a specimen holding 223 MPa: validation/hot_fixed_900), and what it recovers must be
+#          that free thermal strain, alpha dT = 4.9e-3 along the axis and across (10 %: the seating stress left, 0.1 of
 #          ~6 MPa, and the few balls without pipes that stay cold, 23 of 757); few bonds may
 #          break on the way (< 3 %), the test must find a real peak, and the UCS is the 25 C
 #          one within 5 % (no bond breaks while heating; thermal expansion is reversible):
