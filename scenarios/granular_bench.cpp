@@ -1,4 +1,4 @@
-// Scenario `granular_bench`: the W1 reference workload of shared/benchmarks.md. Reads a
+// Scenario `granular_bench`: the W1 reference workload of benchmarks/README.md. Reads a
 // packing (from `pack` with specimen.shape = "box"), installs the six box walls and
 // runs a fixed number of steps of Hookean contacts with tangential history and Coulomb
 // friction, timing only the stepping loop. Prints and writes particle-steps/s and

@@ -41,8 +41,8 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.unload_steps_max = cfg.get_int("test.unload_steps_max", l.unload_steps_max, {1.0, std::nullopt});
   l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
   // The lateral wall must keep up with the dilation after the peak: its radial velocity is
-  // -(eps_r / eps_a) v_platen D / H, and eps_r / eps_a reaches ~3 there. The old fixed 0.05 m/s
-  // let sigma3 overshoot by 10 % at the peak of the 50 x 100 mm specimen at 0.075 m/s.
+  // -(eps_r / eps_a) v_platen D / H, and eps_r / eps_a reaches ~3 there; a cap of 0.05 m/s
+  // lets sigma3 overshoot by 10 % at the peak of the 50 x 100 mm specimen at 0.075 m/s.
   const double vmax_default = std::max(l.servo_vmax, 10.0 * l.platen_velocity * s.pack.size.x() / s.pack.size.z());
   l.servo_vmax = cfg.get_double("test.servo_vmax", vmax_default, Range::positive());
   l.unload_vmax = cfg.get_double("test.unload_vmax", l.platen_velocity, Range::positive());

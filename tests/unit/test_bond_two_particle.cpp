@@ -573,9 +573,8 @@ TEST_CASE("BondParams moment factor and friction angle reach the bond law", "[bo
 }
 
 TEST_CASE("a rigidly rotating bonded pair carries no bond force", "[bond][pbond]") {
-  // Regression (fixed in core/contact_forces.cpp: the normal increment is now the change of
-  // the centre distance, its second-order expansion; before, ddn = dd . n with n the
-  // end-of-step normal). The pair is turned rigidly about z by alpha = W dt per step
+  // The normal increment must be the change of the centre distance (its second-order
+  // expansion, core/contact_forces.cpp), not dd . n with n the end-of-step normal. The pair is turned rigidly about z by alpha = W dt per step
   // (prescribed centre steps are exact chords of the rotation, both balls spin at W), so the
   // centre distance stays 2R to round-off and nothing deforms. The relative displacement of
   // a step, the chord d [(1 - cos alpha) n_new + sin alpha t], is projected on n_new and
