@@ -50,6 +50,9 @@ int run_command(const Comm& comm, const std::string& file, const std::vector<std
   const auto seed = static_cast<std::uint64_t>(cfg.get_int("run.seed", 1, Range::non_negative()));
   make_output_dir(comm, out);
   RunContext ctx{comm, cfg, out, seed, command_line, restart};
+  // Only a scenario that checkpoints can turn SIGTERM / SIGINT into "write and stop"; any
+  // other keeps the default action, so a batch system's first SIGTERM ends it at once.
+  if (it->second.restartable) install_stop_signal_handlers();
   return it->second.run(ctx);
 }
 
@@ -149,7 +152,6 @@ int main(int argc, char** argv) {
     } else if (info_cmd->parsed()) {
       rc = info_command(comm, info_file, !no_verify);
     } else if (run->parsed()) {
-      install_stop_signal_handlers();
       rc = run_command(comm, file, sets, output, command_line, restart);
     } else if (cal->parsed()) {
       rc = run_command(comm, cal_file, sets, output, command_line, {}, "calibrate");
