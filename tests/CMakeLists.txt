@@ -48,7 +48,7 @@ set_tests_properties(example_pack_small_np2 PROPERTIES PROCESSORS 2 TIMEOUT 600)
 # Checkpoints and restart through the command line (tests/cli/checkpoint.sh, one case each):
 # bit-for-bit restart, other rank counts, SIGTERM/SIGINT -> exit 75, SIGKILL during a write,
 # refusal of damaged files and conflicting configurations, `rockdem info` and h5dump.
-foreach(case bitwise ranks sigterm_np2 sigterm_np1 sigkill refuse info)
+foreach(case bitwise ranks sigterm_np2 sigterm_np1 sigterm_plain sigkill refuse info)
   add_test(NAME checkpoint_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint.sh ${case} $<TARGET_FILE:rockdem>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/checkpoint_cli

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Checkpoint / restart through the command line, on the tiny pack scenario ckpt_tiny.toml.
 #   checkpoint.sh CASE ROCKDEM MPIEXEC WORKDIR TOML
-# CASE: bitwise | ranks | sigterm_np2 | sigterm_np1 | sigkill | refuse | info
+# CASE: bitwise | ranks | sigterm_np2 | sigterm_np1 | sigterm_plain | sigkill | refuse | info
 # Exit 0 when the case passes; every failure prints what was expected.
 set -u
 case_=$1; R=$2; MPIEXEC=$3; W=$4/$1; T=$5
 M="$MPIEXEC --oversubscribe --allow-run-as-root"
+EX=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../examples" && pwd)
 rm -rf "$W"; mkdir -p "$W"; cd "$W" || exit 1
 fail() { echo "checkpoint.sh $case_: FAILED: $*"; exit 1; }
 ck() { printf '%s/checkpoints/checkpoint_%010d.h5' "$1" "$2"; }
@@ -96,6 +97,20 @@ sigterm_np1)
     grep -q "pack: stopped on SIG$sig" s.log || fail "no stop message for SIG$sig"
     "$R" info "$(ls s/checkpoints/checkpoint_*.h5 | tail -1)" > /dev/null || fail "the SIG$sig checkpoint is refused"
   done
+  ;;
+sigterm_plain)
+  # A scenario that cannot checkpoint keeps the default action: the first SIGTERM ends it
+  # (exit status 128 + 15), instead of being noted and ignored.
+  rm -rf c
+  "$R" run "$EX/ucs_small.toml" -o c > c.log 2>&1 &
+  pid=$!
+  wait_for "c/run.json" 60 || { kill -KILL $pid; cat c.log; fail "the compression run did not start"; }
+  kill -TERM $pid
+  for _ in $(seq 1 50); do kill -0 $pid 2> /dev/null || break; sleep 0.1; done
+  if kill -0 $pid 2> /dev/null; then kill -KILL $pid; fail "still running 5 s after SIGTERM"; fi
+  wait $pid; rc=$?
+  [ $rc -eq 143 ] || { cat c.log; fail "exit status $rc, wanted 143 (ended by SIGTERM)"; }
+  echo "compression ended by the first SIGTERM (status $rc)"
   ;;
 sigkill)
   # Killed (SIGKILL) in the middle of writing the second checkpoint: the first one loads.
