@@ -1,10 +1,11 @@
 #pragma once
 // The members of BondState that persist, listed once. A bond travels between ranks as
 // doubles (parallel/migrate.cpp) and is stored as one column per member in checkpoints
-// (io/checkpoint_write_state.cpp, io/checkpoint_restore.cpp); both walk these lists, so a
+// (io/checkpoint/write_state.cpp, io/checkpoint/restore.cpp); both walk these lists, so a
 // new member is one line here, and the static_assert below makes sure that line is not
 // forgotten. The names are the checkpoint's dataset names (/bonds/<name>): changing them or
-// the lists changes the file, so bump kCheckpointLayoutVersion (io/checkpoint.hpp) with it.
+// the lists changes the file, so bump kCheckpointLayoutVersion
+// (io/checkpoint/checkpoint.hpp) with it.
 #include <array>
 #include <cstddef>
 #include <vector>

@@ -13,12 +13,12 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
-#include "io/checkpointer.hpp"
+#include "io/checkpoint/checkpoint.hpp"
+#include "io/checkpoint/checkpointer.hpp"
+#include "io/checkpoint/stop_signal.hpp"
 #include "io/config.hpp"
 #include "io/log.hpp"
 #include "io/run_info.hpp"
-#include "io/stop_signal.hpp"
 #include "rockdem_version.hpp"
 #include "scenarios/default_config.hpp"
 #include "scenarios/scenario.hpp"

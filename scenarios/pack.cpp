@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
-#include "io/checkpointer.hpp"
+#include "io/checkpoint/checkpoint.hpp"
+#include "io/checkpoint/checkpointer.hpp"
 #include "io/csv.hpp"
 #include "io/log.hpp"
 #include "io/packing_io.hpp"

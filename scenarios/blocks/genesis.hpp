@@ -1,7 +1,7 @@
 #pragma once
 // The stages of specimen genesis (grow, settle, servo) and their recorder, shared by
 // `pack` and later by the bonded-specimen genesis.
-#include "io/checkpointer.hpp"
+#include "io/checkpoint/checkpointer.hpp"
 #include "io/csv.hpp"
 #include "io/snapshot.hpp"
 #include "scenarios/blocks/container.hpp"

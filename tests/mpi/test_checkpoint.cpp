@@ -23,10 +23,10 @@
 #include <fmt/format.h>
 
 #include "core/rng.hpp"
-#include "io/checkpoint.hpp"
-#include "io/checkpointer.hpp"
+#include "io/checkpoint/checkpoint.hpp"
+#include "io/checkpoint/checkpointer.hpp"
+#include "io/checkpoint/stop_signal.hpp"
 #include "io/log.hpp"
-#include "io/stop_signal.hpp"
 #include "scenarios/blocks/container.hpp"
 
 using namespace rockdem;

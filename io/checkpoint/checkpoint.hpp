@@ -40,6 +40,7 @@
 //
 // Test hook: with ROCKDEM_TEST_KILL_DURING_CHECKPOINT=K in the environment, every rank raises
 // SIGKILL halfway through this process's K-th write (after /particles), leaving a partial .tmp.
+#include <bit>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -47,6 +48,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/contact_state.hpp"
+#include "core/vec.hpp"
 #include "io/config.hpp"
 #include "parallel/engine.hpp"
 
@@ -55,6 +58,31 @@ namespace rockdem {
 // Bump whenever a dataset is added, removed, renamed or changes meaning or type.
 // 2: /bonds/twist_moment is the scalar moment about the normal (was B x 3 along it).
 inline constexpr int kCheckpointLayoutVersion = 2;
+
+// The fixed names of the file format and the in-memory layouts its columns rely on, shared
+// by the writer, the verifier and the readers so they cannot drift apart. The BondState
+// columns are listed in core/bond_state_fields.hpp.
+namespace ckpt {
+
+static_assert(std::endian::native == std::endian::little,
+              "checksums are computed over the in-memory bytes, which must match the little-endian file types");
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are written as N x 3 doubles");
+// The /contacts columns list every member; this fails when a member is added, so the
+// columns (and kCheckpointLayoutVersion) are updated with it.
+static_assert(sizeof(ContactState) == sizeof(Vec3) + sizeof(double), "ContactState changed: update /contacts");
+
+// The root attribute `format`: a file without it is not ours.
+inline constexpr const char* kFormat = "rockdem checkpoint";
+// The root attribute `checksum`: how to recompute the crc32 attributes without rockdem.
+inline constexpr const char* kChecksumNote =
+    "attribute crc32 on every dataset: CRC-32 (zlib polynomial) of the dataset's bytes as stored "
+    "(little-endian), rows in order";
+
+// Every group of the file; verification and `rockdem info` walk their members.
+inline constexpr const char* kGroups[] = {"/particles", "/contacts",      "/bonds",    "/walls",
+                                          "/engine",    "/decomposition", "/scenario", "/config"};
+
+}  // namespace ckpt
 
 // A checkpoint that cannot be used: bad input, exit code 2 (a ConfigError for main.cpp).
 class CheckpointError : public ConfigError {

@@ -18,7 +18,7 @@
 #include <functional>
 #include <string>
 
-#include "io/checkpoint.hpp"
+#include "io/checkpoint/checkpoint.hpp"
 #include "io/config.hpp"
 #include "parallel/engine.hpp"
 

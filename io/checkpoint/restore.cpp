@@ -11,12 +11,12 @@
 #include <fmt/format.h>
 
 #include "core/bond_state_fields.hpp"
-#include "io/checkpoint_internal.hpp"
-#include "io/checkpoint_reader.hpp"
+#include "io/checkpoint/internal.hpp"
+#include "io/checkpoint/reader.hpp"
 
 namespace rockdem {
 
-using namespace ckpt;  // the internals shared by io/checkpoint_*.cpp
+using namespace ckpt;  // the internals shared by io/checkpoint/*.cpp
 
 namespace {
 

@@ -3,7 +3,7 @@
 // that the file exists, is HDF5 (whose metadata checksums catch damaged headers), is ours
 // and has our layout version; every read checks the dataset's type, shape and crc32.
 // Every failure is a CheckpointError naming the file, raised on all ranks together
-// (ckpt::agree), so a bad file never leaves some ranks waiting. Internal to io/checkpoint_*.
+// (ckpt::agree), so a bad file never leaves some ranks waiting. Internal to io/checkpoint/.
 #include <hdf5.h>
 
 #include <array>
@@ -14,8 +14,8 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
-#include "io/checkpoint_internal.hpp"
+#include "io/checkpoint/checkpoint.hpp"
+#include "io/checkpoint/internal.hpp"
 #include "io/checksum.hpp"
 #include "io/h5_util.hpp"
 

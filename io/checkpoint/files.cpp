@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint.hpp"
+#include "io/checkpoint/checkpoint.hpp"
 
 namespace rockdem {
 

@@ -1,9 +1,9 @@
 #pragma once
-// The seams between the io/checkpoint_*.cpp files: what more than one of them uses and
-// nobody outside needs (the public API is io/checkpoint.hpp). Cross-rank error agreement,
+// The seams between the io/checkpoint/*.cpp files: what more than one of them uses and
+// nobody outside needs (the public API is io/checkpoint/checkpoint.hpp). Cross-rank error agreement,
 // the gid-ordered redistribution the writer starts from, and the per-group writers and
 // readers (walls, scenario) that writing, restoring and `rockdem info` share. No HDF5 here:
-// the Writer and Reader classes live in io/checkpoint_writer.hpp and io/checkpoint_reader.hpp.
+// the Writer and Reader classes live in io/checkpoint/writer.hpp and io/checkpoint/reader.hpp.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +15,7 @@
 #include "core/contact_lists.hpp"
 #include "core/particles.hpp"
 #include "core/walls.hpp"
-#include "io/checkpoint.hpp"
+#include "io/checkpoint/checkpoint.hpp"
 #include "parallel/comm.hpp"
 
 namespace rockdem::ckpt {
@@ -32,7 +32,7 @@ inline double seconds_since(Clock::time_point t) {
 inline Vec3 row3(const std::vector<double>& v, std::size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
 
 // ---------------------------------------------------------------------------------------
-// Cross-rank agreement (io/checkpoint_agree.cpp): an error on one rank must stop all of
+// Cross-rank agreement (io/checkpoint/agree.cpp): an error on one rank must stop all of
 // them in step, or the others hang in the next collective call.
 
 // Runs `f` and returns the message of what it threw (empty if nothing).
@@ -52,7 +52,7 @@ void agree(const Comm& c, const std::string& err, bool reading);
 
 // ---------------------------------------------------------------------------------------
 // Particles of this rank's contiguous block of global ids, in gid order
-// (io/checkpoint_gid_block.cpp): what the writer writes, one hyperslab per rank.
+// (io/checkpoint/gid_block.cpp): what the writer writes, one hyperslab per rank.
 
 struct GidBlock {
   const ParticleStore* p = nullptr;
@@ -74,12 +74,12 @@ inline std::pair<std::uint32_t, std::uint32_t> bond_range(const ContactHistory& 
 GidBlock by_gid(const Comm& c, const ParticleStore& p, const ContactHistory& h);
 
 // ---------------------------------------------------------------------------------------
-// The datasets (io/checkpoint_write_state.cpp). Collective: writes every group and the
+// The datasets (io/checkpoint/write_state.cpp). Collective: writes every group and the
 // root attributes of a new file at `path`. `kill`: the test hook, die after /particles.
 void write_state(Engine& e, const CheckpointMeta& meta, const GidBlock& blk, const std::string& path, bool kill);
 
 // ---------------------------------------------------------------------------------------
-// Walls (io/checkpoint_walls.cpp): replicated on every rank, one row per wall, in order.
+// Walls (io/checkpoint/walls.cpp): replicated on every rank, one row per wall, in order.
 
 struct WallColumns {
   std::vector<std::string> name;
@@ -99,7 +99,7 @@ void apply_walls(const WallColumns& saved, std::vector<Wall>& walls);
 std::string describe_wall(const WallColumns& w, std::size_t k);
 
 // ---------------------------------------------------------------------------------------
-// The scenario's position and the configuration (io/checkpoint_scenario.cpp).
+// The scenario's position and the configuration (io/checkpoint/scenario.cpp).
 
 void write_scenario(Writer& w, const CheckpointMeta& meta);
 ScenarioState read_scenario(Reader& r);

@@ -1,4 +1,4 @@
-#include "io/stop_signal.hpp"
+#include "io/checkpoint/stop_signal.hpp"
 
 #include <csignal>
 

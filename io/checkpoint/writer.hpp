@@ -2,7 +2,7 @@
 // The collective HDF5 writer of a checkpoint file: one call per dataset, which writes this
 // rank's rows as a hyperslab and attaches the dataset's crc32 attribute (combined over ranks
 // in order, io/checksum.hpp). Any HDF5 failure throws std::runtime_error naming the file;
-// io/checkpoint_write.cpp makes the ranks agree on it. Internal to io/checkpoint_*.
+// io/checkpoint/write.cpp makes the ranks agree on it. Internal to io/checkpoint/.
 #include <hdf5.h>
 
 #include <cstdint>

@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint_internal.hpp"
-#include "io/checkpoint_reader.hpp"
-#include "io/checkpoint_writer.hpp"
+#include "io/checkpoint/internal.hpp"
+#include "io/checkpoint/reader.hpp"
+#include "io/checkpoint/writer.hpp"
 
 namespace rockdem::ckpt {
 

@@ -4,13 +4,12 @@
 // without restoring it.
 #include <filesystem>
 
-#include "io/checkpoint_internal.hpp"
-#include "io/checkpoint_layout.hpp"
-#include "io/checkpoint_reader.hpp"
+#include "io/checkpoint/internal.hpp"
+#include "io/checkpoint/reader.hpp"
 
 namespace rockdem {
 
-using namespace ckpt;  // the internals shared by io/checkpoint_*.cpp
+using namespace ckpt;  // the internals shared by io/checkpoint/*.cpp
 
 CheckpointSummary read_checkpoint_summary(const Comm& comm, const std::string& path, bool verify_all) {
   Reader r(comm, path);

@@ -1,6 +1,6 @@
 // What goes into a checkpoint file: one function per group of the layout documented in
-// io/checkpoint.hpp, called in the file's order. Particle-indexed data comes from the
-// gid-ordered block (io/checkpoint_gid_block.cpp), so each rank writes one hyperslab; data
+// io/checkpoint/checkpoint.hpp, called in the file's order. Particle-indexed data comes from the
+// gid-ordered block (io/checkpoint/gid_block.cpp), so each rank writes one hyperslab; data
 // replicated on every rank (walls, clock, counters) is written by rank 0.
 #include <csignal>
 #include <ctime>
@@ -9,9 +9,8 @@
 #include <fmt/format.h>
 
 #include "core/bond_state_fields.hpp"
-#include "io/checkpoint_internal.hpp"
-#include "io/checkpoint_layout.hpp"
-#include "io/checkpoint_writer.hpp"
+#include "io/checkpoint/internal.hpp"
+#include "io/checkpoint/writer.hpp"
 #include "rockdem_version.hpp"
 
 namespace rockdem::ckpt {

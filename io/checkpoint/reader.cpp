@@ -1,8 +1,8 @@
-// The checkpoint reader (see io/checkpoint_reader.hpp): opening and refusing files that are
+// The checkpoint reader (see io/checkpoint/reader.hpp): opening and refusing files that are
 // missing, truncated, corrupt, foreign or of another layout version, and the untyped reads
 // (strings, attributes, group listings, whole-dataset verification in bounded memory).
 // Every message names the file and, where it helps, says what probably happened.
-#include "io/checkpoint_reader.hpp"
+#include "io/checkpoint/reader.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -10,7 +10,6 @@
 #include <sstream>
 #include <utility>
 
-#include "io/checkpoint_layout.hpp"
 #include "rockdem_version.hpp"
 
 namespace rockdem::ckpt {

@@ -1,13 +1,13 @@
-#include "io/checkpointer.hpp"
+#include "io/checkpoint/checkpointer.hpp"
 
 #include <cmath>
 #include <regex>
 
 #include <fmt/format.h>
 
+#include "io/checkpoint/stop_signal.hpp"
 #include "io/log.hpp"
 #include "io/run_info.hpp"
-#include "io/stop_signal.hpp"
 
 namespace rockdem {
 

@@ -1,8 +1,8 @@
-// The collective HDF5 writer of checkpoint files (see io/checkpoint_writer.hpp): file and
+// The collective HDF5 writer of checkpoint files (see io/checkpoint/writer.hpp): file and
 // transfer properties chosen for safety (HDF5's own metadata checksums) and speed
 // (collective transfers, no fill pass), and the one function that creates a dataset,
 // writes this rank's hyperslab and attaches its crc32.
-#include "io/checkpoint_writer.hpp"
+#include "io/checkpoint/writer.hpp"
 
 #include <algorithm>
 #include <array>

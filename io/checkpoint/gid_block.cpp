@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "io/checkpoint_internal.hpp"
+#include "io/checkpoint/internal.hpp"
 
 namespace rockdem::ckpt {
 

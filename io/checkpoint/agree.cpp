@@ -3,7 +3,7 @@
 // (a rank that threw alone would leave the others waiting in a collective HDF5 call).
 #include <stdexcept>
 
-#include "io/checkpoint_internal.hpp"
+#include "io/checkpoint/internal.hpp"
 
 namespace rockdem::ckpt {
 

@@ -13,14 +13,13 @@
 
 #include <fmt/format.h>
 
-#include "io/checkpoint_internal.hpp"
-#include "io/checkpoint_layout.hpp"
-#include "io/checkpoint_reader.hpp"
+#include "io/checkpoint/internal.hpp"
+#include "io/checkpoint/reader.hpp"
 
 namespace rockdem {
 
 namespace fs = std::filesystem;
-using namespace ckpt;  // the internals shared by io/checkpoint_*.cpp
+using namespace ckpt;  // the internals shared by io/checkpoint/*.cpp
 
 namespace {
 
