@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "io/h5_util.hpp"
+#include "parallel/rank_agreement.hpp"
 #include "rockdem_version.hpp"
 
 namespace rockdem {
@@ -156,26 +157,6 @@ void write_h5(const std::string& path, const Comm& comm, const ParticleStore& p,
 }
 
 // ---------------------------------------------------------------------------------------
-// Cross-rank agreement: an error on one rank must stop all of them, or the others would
-// block in the next collective call.
-
-// Collective: rank 0's error message (empty = success) reaches every rank, which then throws it.
-void throw_if_root_failed(const Comm& comm, std::string root_error) {
-  int len = comm.root() ? static_cast<int>(root_error.size()) : 0;
-  MPI_Bcast(&len, 1, MPI_INT, 0, comm.comm);
-  if (len == 0) return;
-  root_error.resize(static_cast<std::size_t>(len));
-  MPI_Bcast(root_error.data(), len, MPI_CHAR, 0, comm.comm);
-  throw std::runtime_error(root_error);
-}
-
-// Collective: throws on every rank if any rank's `local_error` is non-empty.
-void throw_if_any_failed(const Comm& comm, const std::string& local_error) {
-  if (!comm.any(!local_error.empty())) return;
-  throw std::runtime_error(local_error.empty() ? "snapshot: writing failed on another rank" : local_error);
-}
-
-// ---------------------------------------------------------------------------------------
 // XDMF index (rank 0 only).
 
 std::string xml_escape(std::string_view s) {
@@ -252,17 +233,6 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   if (ec) throw std::runtime_error(fmt::format("snapshot {}: renaming {} failed: {}", path, tmp, ec.message()));
 }
 
-// Runs `f` (which may throw) and returns its error message, empty on success.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return {};
-}
-
 void make_folder(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -279,27 +249,23 @@ std::string SnapshotSeries::write(const Comm& comm, const ParticleStore& p, long
   const std::string file = fmt::format("{}_{:08d}.h5", base_, step);
   const std::string path = (fs::path(dir_) / file).string();
 
-  // Only rank 0 touches the folder; the others get the broadcast after it exists, so their
-  // H5Fcreate finds it.
-  std::string root_error;
-  if (comm.root()) root_error = error_of([&] { make_folder(dir_); });
-  throw_if_root_failed(comm, root_error);
+  // Only rank 0 touches the folder; the others pass the agreement after it exists, so
+  // their H5Fcreate finds it.
+  run_agreed_on_root(comm, [&] { make_folder(dir_); });
 
   const long n = static_cast<long>(p.n_owned);
   const Block block{static_cast<hsize_t>(comm.exscan(n)), static_cast<hsize_t>(n),
                     static_cast<hsize_t>(comm.sum(n))};
-  const std::string h5_error = error_of([&] {
+  run_agreed(comm, [&] {
     h5::QuietErrors quiet;
     write_h5(path, comm, p, step, time, block);
   });
-  throw_if_any_failed(comm, h5_error);
 
   // Rewriting a step replaces its entry instead of listing the same file twice.
   std::erase_if(entries_, [&](const Entry& e) { return e.step == step; });
   entries_.push_back({step, time, static_cast<long>(block.total), file});
 
-  if (comm.root()) root_error = error_of([&] { write_file_atomically(xdmf_path(), xdmf_text(base_, entries_)); });
-  throw_if_root_failed(comm, root_error);
+  run_agreed_on_root(comm, [&] { write_file_atomically(xdmf_path(), xdmf_text(base_, entries_)); });
   return path;
 }
 

@@ -157,7 +157,9 @@ void check_unique_gids(const Comm& c, const GidBlock& b) {
     if (last && ends[3 * r + 1] <= *last) ok = false;
     last = ends[3 * r + 2];
   }
-  agree(c, c.any(!ok) ? std::string("checkpoint: global particle ids are not unique") : std::string(), false);
+  run_agreed(c, [&] {
+    if (!ok) throw std::runtime_error("checkpoint: global particle ids are not unique");
+  });
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 #pragma once
 // The seams between the io/checkpoint/*.cpp files: what more than one of them uses and
-// nobody outside needs (the public API is io/checkpoint/checkpoint.hpp). Cross-rank error agreement,
-// the gid-ordered redistribution the writer starts from, and the per-group writers and
-// readers (walls, scenario) that writing, restoring and `rockdem info` share. No HDF5 here:
-// the Writer and Reader classes live in io/checkpoint/writer.hpp and io/checkpoint/reader.hpp.
+// nobody outside needs (the public API is io/checkpoint/checkpoint.hpp): the gid-ordered
+// redistribution the writer starts from, and the per-group writers and readers (walls,
+// scenario) that writing, restoring and `rockdem info` share. Errors agree across ranks
+// through parallel/rank_agreement.hpp. No HDF5 here: the Writer and Reader classes live in
+// io/checkpoint/writer.hpp and io/checkpoint/reader.hpp.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +17,7 @@
 #include "core/walls.hpp"
 #include "io/checkpoint/checkpoint.hpp"
 #include "parallel/comm.hpp"
+#include "parallel/rank_agreement.hpp"
 
 namespace rockdem::ckpt {
 
@@ -30,25 +31,6 @@ inline double seconds_since(Clock::time_point t) {
 
 // Row k of an N x 3 array of doubles.
 inline Vec3 row3(const std::vector<double>& v, std::size_t k) { return {v[3 * k], v[3 * k + 1], v[3 * k + 2]}; }
-
-// ---------------------------------------------------------------------------------------
-// Cross-rank agreement (io/checkpoint/agree.cpp): an error on one rank must stop all of
-// them in step, or the others hang in the next collective call.
-
-// Runs `f` and returns the message of what it threw (empty if nothing).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& ex) {
-    return ex.what();
-  }
-  return {};
-}
-
-// Collective: if any rank's `err` is non-empty, every rank throws the message of the lowest
-// such rank (CheckpointError when reading a checkpoint, std::runtime_error when writing).
-void agree(const Comm& c, const std::string& err, bool reading);
 
 // ---------------------------------------------------------------------------------------
 // Particles of this rank's contiguous block of global ids, in gid order

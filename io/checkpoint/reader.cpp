@@ -28,7 +28,7 @@ std::string type_name(hid_t t) {
 }
 
 Reader::Reader(const Comm& c, std::string path) : quiet_(), c_(c), path_(std::move(path)) {
-  agree(c_, error_of([&] { open(); }), true);
+  run_agreed<CheckpointError>(c_, [&] { open(); });
 }
 
 void Reader::fail(const std::string& msg) const { throw CheckpointError(fmt::format("checkpoint {}: {}", path_, msg)); }
@@ -47,74 +47,72 @@ bool Reader::has(const std::string& name) const {
 
 Reader::Shape Reader::shape(const std::string& name) const {
   Shape s;
-  agree(c_, error_of([&] { s = shape_local(name); }), true);
+  run_agreed<CheckpointError>(c_, [&] { s = shape_local(name); });
   return s;
 }
 
 std::vector<std::string> Reader::strings(const std::string& name, std::optional<hsize_t> rows) {
   std::vector<std::string> out;
-  agree(c_, error_of([&] {
-          Handle d = open_dataset(name);
-          Handle t(check(H5Dget_type(d), "reading " + name), H5Tclose);
-          if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) != 0)
-            fail(fmt::format("dataset {} is not a fixed-length string", name));
-          const std::size_t len = H5Tget_size(t);
-          const Shape s = shape_local(name);
-          const hsize_t n = s.rows();
-          if (rows && n != *rows) fail(fmt::format("dataset {} has {} rows, expected {}", name, n, *rows));
-          std::vector<char> buf(len * n);
-          if (n > 0) check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name);
-          const std::uint32_t crc = crc32_bytes(0, buf.data(), buf.size());
-          const std::uint32_t stored = stored_crc(d, name);
-          if (crc != stored) fail(mismatch(name, stored, crc));
-          for (hsize_t k = 0; k < n; ++k) {
-            const char* s0 = &buf[k * len];
-            out.emplace_back(s0, strnlen(s0, len));
-          }
-        }),
-        true);
+  run_agreed<CheckpointError>(c_, [&] {
+    Handle d = open_dataset(name);
+    Handle t(check(H5Dget_type(d), "reading " + name), H5Tclose);
+    if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) != 0)
+      fail(fmt::format("dataset {} is not a fixed-length string", name));
+    const std::size_t len = H5Tget_size(t);
+    const Shape s = shape_local(name);
+    const hsize_t n = s.rows();
+    if (rows && n != *rows) fail(fmt::format("dataset {} has {} rows, expected {}", name, n, *rows));
+    std::vector<char> buf(len * n);
+    if (n > 0) check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name);
+    const std::uint32_t crc = crc32_bytes(0, buf.data(), buf.size());
+    const std::uint32_t stored = stored_crc(d, name);
+    if (crc != stored) fail(mismatch(name, stored, crc));
+    for (hsize_t k = 0; k < n; ++k) {
+      const char* s0 = &buf[k * len];
+      out.emplace_back(s0, strnlen(s0, len));
+    }
+  });
   return out;
 }
 
 void Reader::verify(const std::string& name) {
   std::uint32_t stored = 0, local = 0;
   std::uint64_t bytes = 0;
-  agree(c_, error_of([&] {
-          Handle d = open_dataset(name);
-          Handle t(check(H5Dget_type(d), "reading " + name), H5Tclose);
-          const std::size_t esize = H5Tget_size(t);
-          Handle fspace(check(H5Dget_space(d), "reading " + name), H5Sclose);
-          const int nd = H5Sget_simple_extent_ndims(fspace);
-          std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(nd, 0)));
-          if (nd > 0) H5Sget_simple_extent_dims(fspace, dims.data(), nullptr);
-          const hsize_t rows = dims.empty() ? 1 : dims[0];
-          hsize_t per_row = 1;
-          for (std::size_t k = 1; k < dims.size(); ++k) per_row *= dims[k];
-          const hsize_t lo = rows * static_cast<hsize_t>(c_.rank) / c_.size;
-          const hsize_t hi = rows * static_cast<hsize_t>(c_.rank + 1) / c_.size;
-          stored = stored_crc(d, name);
-          // Bounded memory: read the block in pieces of about 64 MiB.
-          const hsize_t piece = std::max<hsize_t>(1, (64u << 20) / std::max<hsize_t>(1, per_row * esize));
-          std::vector<char> buf;
-          for (hsize_t r0 = lo; r0 < hi; r0 += piece) {
-            const hsize_t nr = std::min(piece, hi - r0);
-            buf.resize(nr * per_row * esize);
-            if (dims.empty()) {
-              check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name);
-            } else {
-              std::vector<hsize_t> start(dims.size(), 0), cnt = dims;
-              start[0] = r0;
-              cnt[0] = nr;
-              check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, cnt.data(), nullptr),
-                    "reading " + name);
-              Handle mspace(check(H5Screate_simple(nd, cnt.data(), nullptr), "reading " + name), H5Sclose);
-              check(H5Dread(d, t, mspace, fspace, H5P_DEFAULT, buf.data()), "reading " + name);
-            }
-            local = crc32_bytes(local, buf.data(), buf.size());
-            bytes += buf.size();
-          }
-        }),
-        true);
+  run_agreed<CheckpointError>(c_, [&] {
+    Handle d = open_dataset(name);
+    Handle t(check(H5Dget_type(d), "reading " + name), H5Tclose);
+    const std::size_t esize = H5Tget_size(t);
+    Handle fspace(check(H5Dget_space(d), "reading " + name), H5Sclose);
+    const int nd = H5Sget_simple_extent_ndims(fspace);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(nd, 0)));
+    if (nd > 0) H5Sget_simple_extent_dims(fspace, dims.data(), nullptr);
+    const hsize_t rows = dims.empty() ? 1 : dims[0];
+    hsize_t per_row = 1;
+    for (std::size_t k = 1; k < dims.size(); ++k) per_row *= dims[k];
+    const hsize_t lo = rows * static_cast<hsize_t>(c_.rank) / c_.size;
+    const hsize_t hi = rows * static_cast<hsize_t>(c_.rank + 1) / c_.size;
+    stored = stored_crc(d, name);
+    // Bounded memory: read the block in pieces of about 64 MiB.
+    const hsize_t piece = std::max<hsize_t>(1, (64u << 20) / std::max<hsize_t>(1, per_row * esize));
+    std::vector<char> buf;
+    for (hsize_t r0 = lo; r0 < hi; r0 += piece) {
+      const hsize_t nr = std::min(piece, hi - r0);
+      buf.resize(nr * per_row * esize);
+      if (dims.empty()) {
+        check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "reading " + name);
+      } else {
+        std::vector<hsize_t> start(dims.size(), 0), cnt = dims;
+        start[0] = r0;
+        cnt[0] = nr;
+        check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, cnt.data(), nullptr),
+              "reading " + name);
+        Handle mspace(check(H5Screate_simple(nd, cnt.data(), nullptr), "reading " + name), H5Sclose);
+        check(H5Dread(d, t, mspace, fspace, H5P_DEFAULT, buf.data()), "reading " + name);
+      }
+      local = crc32_bytes(local, buf.data(), buf.size());
+      bytes += buf.size();
+    }
+  });
   const std::uint32_t crc = crc32_across_ranks(c_, local, bytes);
   if (crc != stored) fail(mismatch(name, stored, crc));
 }
@@ -133,38 +131,36 @@ std::optional<std::string> Reader::attr_string(const char* name) const {
 
 std::vector<std::string> Reader::members(const std::string& group) const {
   std::vector<std::string> out;
-  agree(c_, error_of([&] {
-          h5::QuietErrors quiet;
-          if (!has(group)) return;
-          Handle g(check(H5Gopen2(file_, group.c_str(), H5P_DEFAULT), "opening " + group), H5Gclose);
-          H5G_info_t info;
-          check(H5Gget_info(g, &info), "listing " + group);
-          for (hsize_t k = 0; k < info.nlinks; ++k) {
-            const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-            if (len < 0) fail_h5("listing " + group);
-            std::string s(static_cast<std::size_t>(len) + 1, '\0');
-            H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size(), H5P_DEFAULT);
-            s.resize(static_cast<std::size_t>(len));
-            out.push_back(s);
-          }
-        }),
-        true);
+  run_agreed<CheckpointError>(c_, [&] {
+    h5::QuietErrors quiet;
+    if (!has(group)) return;
+    Handle g(check(H5Gopen2(file_, group.c_str(), H5P_DEFAULT), "opening " + group), H5Gclose);
+    H5G_info_t info;
+    check(H5Gget_info(g, &info), "listing " + group);
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+      const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+      if (len < 0) fail_h5("listing " + group);
+      std::string s(static_cast<std::size_t>(len) + 1, '\0');
+      H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size(), H5P_DEFAULT);
+      s.resize(static_cast<std::size_t>(len));
+      out.push_back(s);
+    }
+  });
   return out;
 }
 
 CheckpointDataset Reader::describe(const std::string& name) const {
   CheckpointDataset ds;
   ds.name = name;
-  agree(c_, error_of([&] {
-          const Shape s = shape_local(name);
-          ds.dims.assign(s.dims.begin(), s.dims.end());
-          ds.type = s.type;
-          Handle d = open_dataset(name);
-          ds.crc = stored_crc(d, name);
-          const haddr_t off = H5Dget_offset(d);
-          ds.offset = off == HADDR_UNDEF ? 0 : static_cast<std::uint64_t>(off);
-        }),
-        true);
+  run_agreed<CheckpointError>(c_, [&] {
+    const Shape s = shape_local(name);
+    ds.dims.assign(s.dims.begin(), s.dims.end());
+    ds.type = s.type;
+    Handle d = open_dataset(name);
+    ds.crc = stored_crc(d, name);
+    const haddr_t off = H5Dget_offset(d);
+    ds.offset = off == HADDR_UNDEF ? 0 : static_cast<std::uint64_t>(off);
+  });
   return ds;
 }
 

@@ -3,7 +3,8 @@
 // that the file exists, is HDF5 (whose metadata checksums catch damaged headers), is ours
 // and has our layout version; every read checks the dataset's type, shape and crc32.
 // Every failure is a CheckpointError naming the file, raised on all ranks together
-// (ckpt::agree), so a bad file never leaves some ranks waiting. Internal to io/checkpoint/.
+// (run_agreed, parallel/rank_agreement.hpp), so a bad file never leaves some ranks waiting.
+// Internal to io/checkpoint/.
 #include <hdf5.h>
 
 #include <array>
@@ -50,7 +51,7 @@ class Reader {
   std::vector<T> rows(const std::string& name, int comps, hsize_t offset, hsize_t count, hsize_t total) {
     std::vector<T> out(count * static_cast<hsize_t>(comps));
     std::uint32_t stored = 0;
-    agree(c_, error_of([&] { stored = read_typed<T>(name, comps, offset, count, total, out.data()); }), true);
+    run_agreed<CheckpointError>(c_, [&] { stored = read_typed<T>(name, comps, offset, count, total, out.data()); });
     const std::uint64_t bytes = out.size() * sizeof(T);
     const std::uint32_t crc = crc32_across_ranks(c_, crc32_bytes(0, out.data(), bytes), bytes);
     if (crc != stored) fail(mismatch(name, stored, crc));
@@ -61,16 +62,15 @@ class Reader {
   template <class T>
   std::vector<T> all(const std::string& name, int comps, std::optional<hsize_t> rows = std::nullopt) {
     std::vector<T> out;
-    agree(c_, error_of([&] {
-            const Shape s = shape_local(name);
-            const hsize_t n = s.rows();
-            if (rows && n != *rows) fail(fmt::format("dataset {} has {} rows, expected {}", name, n, *rows));
-            out.resize(n * static_cast<hsize_t>(comps));
-            const std::uint32_t stored = read_typed<T>(name, comps, 0, n, n, out.data());
-            const std::uint32_t crc = crc32_bytes(0, out.data(), out.size() * sizeof(T));
-            if (crc != stored) fail(mismatch(name, stored, crc));
-          }),
-          true);
+    run_agreed<CheckpointError>(c_, [&] {
+      const Shape s = shape_local(name);
+      const hsize_t n = s.rows();
+      if (rows && n != *rows) fail(fmt::format("dataset {} has {} rows, expected {}", name, n, *rows));
+      out.resize(n * static_cast<hsize_t>(comps));
+      const std::uint32_t stored = read_typed<T>(name, comps, 0, n, n, out.data());
+      const std::uint32_t crc = crc32_bytes(0, out.data(), out.size() * sizeof(T));
+      if (crc != stored) fail(mismatch(name, stored, crc));
+    });
     return out;
   }
   template <class T>

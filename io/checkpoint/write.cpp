@@ -91,12 +91,10 @@ CheckpointWriteReport write_checkpoint(Engine& e, const CheckpointMeta& meta, co
   rep.gather_seconds = seconds_since(t0);
 
   auto t = Clock::now();
-  agree(c,
-        error_of([&] {
-          h5::QuietErrors quiet;
-          write_state(e, meta, blk, tmp, kill);
-        }),
-        false);
+  run_agreed(c, [&] {
+    h5::QuietErrors quiet;
+    write_state(e, meta, blk, tmp, kill);
+  });
   rep.write_seconds = seconds_since(t);
 
   t = Clock::now();
@@ -104,9 +102,7 @@ CheckpointWriteReport write_checkpoint(Engine& e, const CheckpointMeta& meta, co
   rep.verify_seconds = seconds_since(t);
 
   t = Clock::now();
-  std::string err;
-  if (c.root()) err = error_of([&] { rep.bytes = move_into_place(tmp, path, fsync); });
-  agree(c, err, false);
+  run_agreed_on_root(c, [&] { rep.bytes = move_into_place(tmp, path, fsync); });
   MPI_Bcast(&rep.bytes, 1, MPI_UINT64_T, 0, c.comm);
   rep.sync_seconds = seconds_since(t);
   rep.seconds = seconds_since(t0);
