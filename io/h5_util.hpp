@@ -1,12 +1,14 @@
 #pragma once
 // HDF5 plumbing shared by the io/ writers and readers (snapshots, checkpoints): an owning
-// handle, the innermost error message, a guard that silences HDF5's own error printing,
-// and the (memory, file) type pair of each element type. Included by io/*.cpp only, so
-// hdf5.h never leaks into the headers other folders include.
+// handle, the innermost error message and the exception that carries it, a guard that
+// silences HDF5's own error printing, the (memory, file) type pair of each element type and
+// scalar attributes. Included by io/*.cpp only, so hdf5.h never leaks into the headers
+// other folders include.
 #include <hdf5.h>
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 
@@ -75,5 +77,28 @@ std::pair<hid_t, hid_t> types() {
   else if constexpr (std::is_same_v<T, std::uint8_t>) return {H5T_NATIVE_UINT8, H5T_STD_U8LE};
   else static_assert(!sizeof(T), "no HDF5 type for this element type");
 }
+
+// Throws std::runtime_error "<context>: <what> failed: <innermost HDF5 error>"; `context`
+// names the file ("snapshot out/particles_00000100.h5").
+[[noreturn]] void fail(std::string_view context, std::string_view what);
+
+// Negative ids and statuses are HDF5's only failure signal.
+inline hid_t check(hid_t id, std::string_view context, std::string_view what) {
+  if (id < 0) fail(context, what);
+  return id;
+}
+
+// A scalar attribute of `obj` (a file's root, a dataset). Collective in parallel HDF5:
+// every rank writes the same value.
+template <class T>
+void write_attribute(hid_t obj, std::string_view context, const char* name, const T& value) {
+  const std::string what = std::string("writing attribute ") + name;
+  const auto [mem, disk] = types<T>();
+  Handle space(check(H5Screate(H5S_SCALAR), context, what), H5Sclose);
+  Handle a(check(H5Acreate2(obj, name, disk, space, H5P_DEFAULT, H5P_DEFAULT), context, what), H5Aclose);
+  check(H5Awrite(a, mem, &value), context, what);
+}
+// A fixed-length, null-terminated string attribute.
+void write_attribute(hid_t obj, std::string_view context, const char* name, const std::string& value);
 
 }  // namespace rockdem::h5

@@ -11,9 +11,11 @@
 #include <string_view>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "io/h5_columns.hpp"
 #include "io/h5_util.hpp"
 #include "parallel/rank_agreement.hpp"
 #include "rockdem_version.hpp"
@@ -28,132 +30,49 @@ namespace fs = std::filesystem;
 constexpr std::array<std::string_view, 6> kSnapshotFields{
     "position", "velocity", "angular_velocity", "radius", "temperature", "gid"};
 
-// ---------------------------------------------------------------------------------------
-// HDF5 plumbing: failures become exceptions naming the file and the call.
-
-[[noreturn]] void fail(const std::string& path, std::string_view what) {
-  const std::string cause = h5::innermost_error();
-  throw std::runtime_error(fmt::format("snapshot {}: {} failed{}{}", path, what,
-                                       cause.empty() ? "" : ": ", cause));
-}
-
-// Negative ids and statuses are HDF5's only failure signal.
-hid_t check(hid_t id, const std::string& path, std::string_view what) {
-  if (id < 0) fail(path, what);
-  return id;
-}
-
 using h5::Handle;
-template <class T>
-std::pair<hid_t, hid_t> hdf5_types() {
-  return h5::types<T>();
-}
 
-// This rank's rows [offset, offset + count) of a global array of `total` rows.
-struct Block {
-  hsize_t offset = 0;
-  hsize_t count = 0;
-  hsize_t total = 0;
-};
-
-// One column to write: this rank's block of rows, `comps` elements each, starting at `data`.
-struct Column {
-  std::string_view name;
-  int comps;
-  std::pair<hid_t, hid_t> types;  // memory, file
-  const void* data;
-};
-
-// Collective: every rank creates the dataset and writes its block; a rank with no rows
-// selects nothing but still joins, because collective MPI-IO needs every rank present.
-void write_column(hid_t file, hid_t dxpl, const std::string& path, const Column& c, const Block& b) {
-  const int ndims = c.comps == 1 ? 1 : 2;
-  const std::array<hsize_t, 2> global{b.total, static_cast<hsize_t>(c.comps)};
-  const std::array<hsize_t, 2> local{b.count, static_cast<hsize_t>(c.comps)};
-  const std::array<hsize_t, 2> start{b.offset, 0};
-  const std::string what = fmt::format("writing dataset /{}", c.name);
-
-  Handle fspace(check(H5Screate_simple(ndims, global.data(), nullptr), path, what), H5Sclose);
-  Handle mspace(check(H5Screate_simple(ndims, local.data(), nullptr), path, what), H5Sclose);
-  Handle dset(check(H5Dcreate2(file, std::string("/").append(c.name).c_str(), c.types.second, fspace,
-                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                    path, what),
-              H5Dclose);
-  // An empty global array has no storage to write into (parallel HDF5 then fails with an
-  // address overflow); every rank sees the same total, so all skip together.
-  if (b.total == 0) return;
-  if (b.count == 0) {
-    check(H5Sselect_none(fspace), path, what);
-    check(H5Sselect_none(mspace), path, what);
-  } else {
-    check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, local.data(), nullptr), path,
-          what);
-  }
-  check(H5Dwrite(dset, c.types.first, mspace, fspace, dxpl, c.data), path, what);
-}
-
-// Attributes are metadata: every rank writes the same value (collective in parallel HDF5).
-template <class T>
-void write_attribute(hid_t file, const std::string& path, const char* name, const T& value) {
-  const std::string what = fmt::format("writing attribute {}", name);
-  const auto [mem, disk] = hdf5_types<T>();
-  Handle space(check(H5Screate(H5S_SCALAR), path, what), H5Sclose);
-  Handle attr(check(H5Acreate2(file, name, disk, space, H5P_DEFAULT, H5P_DEFAULT), path, what), H5Aclose);
-  check(H5Awrite(attr, mem, &value), path, what);
-}
-
-void write_string_attribute(hid_t file, const std::string& path, const char* name, const std::string& value) {
-  const std::string what = fmt::format("writing attribute {}", name);
-  Handle type(check(H5Tcopy(H5T_C_S1), path, what), H5Tclose);
-  check(H5Tset_size(type, value.size() + 1), path, what);  // C_S1 is null-terminated
-  Handle space(check(H5Screate(H5S_SCALAR), path, what), H5Sclose);
-  Handle attr(check(H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT), path, what), H5Aclose);
-  check(H5Awrite(attr, type, value.c_str()), path, what);
-}
-
-// The snapshot columns of `p`, pointing straight into its arrays (no copies): HDF5 reads
-// only the first n_owned rows, so ghosts behind them are never written.
-std::vector<Column> particle_columns(const ParticleStore& p) {
+// Every snapshot field of `p`, straight from its arrays (no copies): only the first n_owned
+// rows are written, so ghosts behind them never are.
+void write_particle_columns(h5::ColumnWriter& columns, const ParticleStore& p, const h5::Block& b) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are written as N x 3 doubles");
-  std::vector<Column> cols;
+  const auto fields = field_table();
   for (std::string_view name : kSnapshotFields) {
-    const auto fields = field_table();
     const auto it = std::find_if(fields.begin(), fields.end(), [&](const FieldInfo& f) { return f.name == name; });
     if (it == fields.end()) throw std::logic_error(fmt::format("snapshot field '{}' is not in field_table()", name));
+    const std::string dataset = fmt::format("/{}", name);
     std::visit(
         [&](auto mem) {
           const auto& arr = p.*mem;
           using T = typename std::decay_t<decltype(arr)>::value_type;
           if constexpr (std::is_same_v<T, Vec3>)
-            cols.push_back({it->name, 3, hdf5_types<double>(), arr.data()});
+            columns.rows(dataset, 3, reinterpret_cast<const double*>(arr.data()), b);
           else
-            cols.push_back({it->name, 1, hdf5_types<T>(), arr.data()});
+            columns.rows(dataset, 1, arr.data(), b);
         },
         it->member);
   }
-  return cols;
 }
 
 // The whole .h5 file, collectively. Throws on the first failing HDF5 call.
 void write_h5(const std::string& path, const Comm& comm, const ParticleStore& p, long step, double time,
-              const Block& b) {
-  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), path, "creating file access properties"), H5Pclose);
-  check(H5Pset_fapl_mpio(fapl, comm.comm, MPI_INFO_NULL), path, "H5Pset_fapl_mpio");
-  Handle file(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), path, "creating the file"),
+              const h5::Block& b) {
+  const std::string context = "snapshot " + path;
+  Handle fapl(h5::check(H5Pcreate(H5P_FILE_ACCESS), context, "creating file access properties"), H5Pclose);
+  h5::check(H5Pset_fapl_mpio(fapl, comm.comm, MPI_INFO_NULL), context, "H5Pset_fapl_mpio");
+  Handle file(h5::check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), context, "creating the file"),
               H5Fclose);
-  Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), path, "creating transfer properties"), H5Pclose);
-  check(H5Pset_dxpl_mpio(dxpl, H5FD_MPIO_COLLECTIVE), path, "H5Pset_dxpl_mpio");
-
-  for (const Column& c : particle_columns(p)) write_column(file, dxpl, path, c, b);
+  h5::ColumnWriter columns(comm, file, context);
+  write_particle_columns(columns, p, b);
   const std::vector<std::int32_t> owner(b.count, comm.rank);
-  write_column(file, dxpl, path, {"rank", 1, hdf5_types<std::int32_t>(), owner.data()}, b);
+  columns.rows("/rank", 1, owner.data(), b);
 
-  write_attribute(file, path, "time", time);
-  write_attribute(file, path, "step", static_cast<std::int64_t>(step));
-  write_attribute(file, path, "count", static_cast<std::int64_t>(b.total));
-  write_string_attribute(file, path, "rockdem_version", kGitRevision);
+  h5::write_attribute(file, context, "time", time);
+  h5::write_attribute(file, context, "step", static_cast<std::int64_t>(step));
+  h5::write_attribute(file, context, "count", static_cast<std::int64_t>(b.total));
+  h5::write_attribute(file, context, "rockdem_version", std::string(kGitRevision));
   // Closing writes the remaining metadata, so its failure means a broken file.
-  if (file.close() < 0) fail(path, "closing the file");
+  if (file.close() < 0) h5::fail(context, "closing the file");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -253,9 +172,7 @@ std::string SnapshotSeries::write(const Comm& comm, const ParticleStore& p, long
   // their H5Fcreate finds it.
   run_agreed_on_root(comm, [&] { make_folder(dir_); });
 
-  const long n = static_cast<long>(p.n_owned);
-  const Block block{static_cast<hsize_t>(comm.exscan(n)), static_cast<hsize_t>(n),
-                    static_cast<hsize_t>(comm.sum(n))};
+  const h5::Block block = h5::block_of(comm, p.n_owned);
   run_agreed(comm, [&] {
     h5::QuietErrors quiet;
     write_h5(path, comm, p, step, time, block);

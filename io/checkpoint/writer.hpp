@@ -1,8 +1,10 @@
 #pragma once
-// The collective HDF5 writer of a checkpoint file: one call per dataset, which writes this
-// rank's rows as a hyperslab and attaches the dataset's crc32 attribute (combined over ranks
-// in order, io/checksum.hpp). Any HDF5 failure throws std::runtime_error naming the file;
-// io/checkpoint/write.cpp makes the ranks agree on it. Internal to io/checkpoint/.
+// The collective HDF5 writer of a checkpoint file: one call per dataset. Per-particle arrays
+// go through the parallel-HDF5 column writer (io/h5_columns.hpp: one hyperslab per rank and
+// the dataset's crc32 attribute, combined over ranks in order); data that every rank holds
+// (walls, clock, ...) is written by rank 0 with the crc32 of its bytes. Any HDF5 failure
+// throws std::runtime_error naming the file; io/checkpoint/write.cpp makes the ranks agree
+// on it. Internal to io/checkpoint/.
 #include <hdf5.h>
 
 #include <cstdint>
@@ -11,18 +13,14 @@
 #include <vector>
 
 #include "io/checksum.hpp"
+#include "io/h5_columns.hpp"
 #include "io/h5_util.hpp"
 #include "parallel/comm.hpp"
 
 namespace rockdem::ckpt {
 
-// This rank's rows [offset, offset + count) of a global array of `total` rows.
-struct Block {
-  hsize_t offset = 0, count = 0, total = 0;
-};
-
-// Collective: the blocks of `n` rows per rank, tiled in rank order.
-Block block_of(const Comm& c, std::size_t n);
+using h5::Block;
+using h5::block_of;
 
 class Writer {
  public:
@@ -34,18 +32,14 @@ class Writer {
   // Collective: this rank's block of a global array (rows of `comps` elements).
   template <class T>
   void rows(const std::string& name, int comps, const T* data, const Block& b) {
-    const auto [mem, disk] = h5::types<T>();
-    const std::uint64_t bytes = b.count * static_cast<hsize_t>(comps) * sizeof(T);
-    const std::uint32_t crc = crc32_across_ranks(c_, crc32_bytes(0, data, bytes), bytes);
-    write(name, disk, mem, comps, b, data, crc, false);
+    columns_.rows(name, comps, data, b);
   }
 
   // The same data on every rank (walls, clock, ...): rank 0 writes it.
   template <class T>
   void small(const std::string& name, int comps, std::size_t n, const T* data, bool scalar = false) {
-    const auto [mem, disk] = h5::types<T>();
     const std::uint32_t crc = crc32_bytes(0, data, n * static_cast<std::size_t>(comps) * sizeof(T));
-    write(name, disk, mem, comps, {0, c_.root() ? n : 0, n}, data, crc, scalar);
+    columns_.write(name, h5::types<T>(), comps, h5::root_block(c_, n), data, crc, scalar);
   }
   template <class T>
   void scalar(const std::string& name, const T& v) {
@@ -59,33 +53,21 @@ class Writer {
   // Root attributes.
   template <class T>
   void attr(const char* name, const T& value) {
-    const auto [mem, disk] = h5::types<T>();
-    const std::string what = std::string("writing attribute ") + name;
-    h5::Handle space(check(H5Screate(H5S_SCALAR), what), H5Sclose);
-    h5::Handle a(check(H5Acreate2(file_, name, disk, space, H5P_DEFAULT, H5P_DEFAULT), what), H5Aclose);
-    check(H5Awrite(a, mem, &value), what);
+    h5::write_attribute(file_, context_, name, value);
   }
-  void attr(const char* name, const std::string& value);
 
   void flush();
   // Closing writes the remaining metadata, so its failure means a broken file.
   void close();
-  const std::vector<std::string>& names() const { return names_; }
 
  private:
-  [[noreturn]] void fail(std::string_view what) const;
-  hid_t check(hid_t id, std::string_view what) const {
-    if (id < 0) fail(what);
-    return id;
-  }
-
-  void write(const std::string& name, hid_t disk, hid_t mem, int comps, const Block& b, const void* data,
-             std::uint32_t crc, bool scalar);
+  hid_t check(hid_t id, std::string_view what) const { return h5::check(id, context_, what); }
+  static h5::Handle create(const Comm& c, const std::string& path, const std::string& context);
 
   Comm c_;
-  std::string path_;
-  h5::Handle file_, dxpl_, dcpl_;
-  std::vector<std::string> names_;
+  std::string context_;  // "checkpoint PATH", for messages
+  h5::Handle file_;
+  h5::ColumnWriter columns_;
 };
 
 }  // namespace rockdem::ckpt
