@@ -71,44 +71,10 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   es.contact.fric = setup.pack_fric;  // frictionless genesis (by default)
   es.radius_hint = setup.spec.radius_max;
   engine_ = std::make_unique<Engine>(ctx.comm, es);
-  Engine& e = *engine_;
-  box_ = std::make_unique<Container>(e, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
-  e.settings().domain = box_->bounding_box(2.0 * setup.spec.radius_max);
-  scale0_ = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
-  e.initialize();
-  lattice_ = SpecimenState::save(e);
-  genesis_settings_ = e.settings();
-  rec_ = std::make_unique<PackRecorder>(ctx, e, *box_);
-  snaps_ = std::make_unique<SnapshotSeries>((ctx.out / "snapshots").string(), "particles");
-  genesis(setup.genesis_for_emod);
-}
-
-void Lab::genesis(double material_emod) {
-  Engine& e = *engine_;
-  // A re-genesis starts from the lattice with the settings of the first one (bonding may
-  // have widened the skin and changed the stiffness ratio), so it is the genesis a fresh
-  // run makes for this modulus.
-  e.settings() = genesis_settings_;
-  if (geneses_ > 0) lattice_.load(e);
-  ++geneses_;
-  LinearContactParams& law = e.settings().contact;
-  law.emod = setup_.pack_emod;
-  PackSettings ps = setup_.pack;
-  ps.stress = setup_.pack.stress * setup_.pack_emod / material_emod;
-  log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",
-            setup_.pack_emod / 1e9, ps.stress / 1e3, material_emod / 1e9, setup_.pack.stress / 1e3);
-  const PackResult pr = run_pack_stages(e, *box_, setup_.spec, ps, scale0_, ctx_.seed, *rec_, *snaps_);
-  if (!pr.converged) log::warn("genesis: the packing did not reach the unbalanced-ratio tolerance");
-  if (setup_.mass_scale > 1.0) {
-    // Quasi-static density scaling (physics.md §11.3): heavier inertia, larger stable dt.
-    auto& p = e.particles();
-    for (std::size_t i = 0; i < p.n_owned; ++i) {
-      p.m[i] *= setup_.mass_scale;
-      p.inertia[i] *= setup_.mass_scale;
-    }
-  }
-  packed_ = SpecimenState::save(e);
-  packed_for_emod_ = material_emod;
+  box_ = std::make_unique<Container>(*engine_, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
+  genesis_ = std::make_unique<SpecimenGenesis>(
+      ctx, *engine_, *box_, GenesisSetup{setup.spec, setup.pack, setup.pack_emod, setup.mass_scale},
+      setup.genesis_for_emod);
 }
 
 LabOutcome Lab::bond(const MicroParams& m) {
@@ -116,17 +82,17 @@ LabOutcome Lab::bond(const MicroParams& m) {
   // The packing's overlaps lock in pack.stress only with the modulus it was made for; a
   // very different E* (the first calibration step is often x30) needs a new genesis, as in
   // PFC where each material is made with its own stiffness.
-  const double f = m.emod / packed_for_emod_;
-  if (f > setup_.regenesis_factor || f < 1.0 / setup_.regenesis_factor) genesis(m.emod);
+  const double f = m.emod / genesis_->packed_for_emod();
+  if (f > setup_.regenesis_factor || f < 1.0 / setup_.regenesis_factor) genesis_->remake(m.emod);
   LinearContactParams& law = e.settings().contact;
   law.emod = m.emod;
   law.kratio = m.kratio;
   law.fric = m.fric;
   e.settings().bond_law.mcf = m.bond.effective_mcf();
   e.settings().bond_law.tan_phi = m.bond.tan_phi();
-  packed_.load(e);
+  genesis_->restore();
   LabOutcome out;
-  out.locked_in_stress = locked_in_stress(m.emod);
+  out.locked_in_stress = genesis_->locked_in_stress(m.emod);
   e.step();  // rebuild: stiffnesses from the deformability method with the new moduli
   out.bonds = e.install_bonds(m.bond);
   e.request_rebuild();

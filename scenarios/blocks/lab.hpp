@@ -11,7 +11,7 @@
 #include "io/snapshot.hpp"
 #include "scenarios/blocks/loading_test.hpp"
 #include "scenarios/blocks/scenario_run.hpp"
-#include "scenarios/blocks/genesis.hpp"
+#include "scenarios/blocks/specimen_genesis.hpp"
 #include "scenarios/scenario.hpp"
 #include "scenarios/blocks/specimen_state.hpp"
 
@@ -80,29 +80,21 @@ class Lab {
   LabOutcome bond(const MicroParams& m);
   // The isotropic stress locked into the linear contacts when the packing is bonded with
   // contact modulus `emod` (pack.stress for the modulus the packing was made for).
-  double locked_in_stress(double emod) const { return setup_.pack.stress * emod / packed_for_emod_; }
+  double locked_in_stress(double emod) const { return genesis_->locked_in_stress(emod); }
   Engine& engine() { return *engine_; }
   const Container& container() const { return *box_; }
-  double elapsed() const { return rec_->elapsed(); }
+  double elapsed() const { return genesis_->elapsed(); }
   // The material modulus the current packing's geometry is made for, and how many geneses
   // have been run (a new one is a new specimen, as different as another seed).
-  double packed_for_emod() const { return packed_for_emod_; }
-  int geneses() const { return geneses_; }
+  double packed_for_emod() const { return genesis_->packed_for_emod(); }
+  int geneses() const { return genesis_->count(); }
 
  private:
   RunContext& ctx_;
   LabSetup setup_;
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<Container> box_;
-  std::unique_ptr<PackRecorder> rec_;
-  std::unique_ptr<SnapshotSeries> snaps_;
-  SpecimenState lattice_;  // the generated lattice before genesis (re-genesis starts here)
-  SpecimenState packed_;
-  double packed_for_emod_ = 0;  // the material modulus E* the packing's geometry is made for
-  int geneses_ = 0;
-  EngineSettings genesis_settings_;  // the engine's settings before any bonding (skin, law)
-  double scale0_ = 1;
-  void genesis(double material_emod);
+  std::unique_ptr<SpecimenGenesis> genesis_;
 };
 
 // One sentence on the specimen's resolution (size, particle count, radii, the study's L/R rule).

@@ -1,0 +1,48 @@
+#include "scenarios/blocks/specimen_genesis.hpp"
+
+#include "io/log.hpp"
+
+namespace rockdem {
+
+SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& box, const GenesisSetup& g,
+                                 double material_emod)
+    : ctx_(ctx), e_(e), box_(box), g_(g) {
+  e_.settings().domain = box_.bounding_box(2.0 * g_.spec.radius_max);
+  scale0_ = box_.generate(e_, g_.spec, g_.pack.porosity, ctx_.seed);
+  e_.initialize();
+  lattice_ = SpecimenState::save(e_);
+  genesis_settings_ = e_.settings();
+  rec_ = std::make_unique<PackRecorder>(ctx_, e_, box_);
+  snaps_ = std::make_unique<SnapshotSeries>((ctx_.out / "snapshots").string(), "particles");
+  run(material_emod);
+}
+
+void SpecimenGenesis::remake(double material_emod) { run(material_emod); }
+
+void SpecimenGenesis::run(double material_emod) {
+  // Every genesis starts from the settings of the first one (bonding may have widened the
+  // skin and changed the stiffness ratio), so it is the genesis a fresh run makes for this
+  // modulus; the settings go back first, so the lattice is restored with the genesis skin.
+  e_.settings() = genesis_settings_;
+  if (count_ > 0) lattice_.load(e_);
+  ++count_;
+  e_.settings().contact.emod = g_.pack_emod;
+  PackSettings ps = g_.pack;
+  ps.stress = g_.pack.stress * g_.pack_emod / material_emod;
+  log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",
+            g_.pack_emod / 1e9, ps.stress / 1e3, material_emod / 1e9, g_.pack.stress / 1e3);
+  const PackResult pr = run_pack_stages(e_, box_, g_.spec, ps, scale0_, ctx_.seed, *rec_, *snaps_);
+  if (!pr.converged) log::warn("genesis: the packing did not reach the unbalanced-ratio tolerance");
+  if (g_.mass_scale > 1.0) {
+    // Quasi-static density scaling (physics.md §11.3): heavier inertia, larger stable dt.
+    auto& p = e_.particles();
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      p.m[i] *= g_.mass_scale;
+      p.inertia[i] *= g_.mass_scale;
+    }
+  }
+  packed_ = SpecimenState::save(e_);
+  packed_for_emod_ = material_emod;
+}
+
+}  // namespace rockdem
