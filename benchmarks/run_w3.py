@@ -70,7 +70,7 @@ def parse(code, wl, out, outdir, n, steps):
         j = json.loads(p.read_text())
         r["seconds"], r["rate"] = j["seconds"], j["particle_steps_per_s"]
         for line in out.splitlines():  # the timing table printed by granular_bench: %total per phase
-            m = re.match(rf"^(\w+)\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})",
+            m = re.match(rf"^([\w+]+)\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})\s*\|\s*({FLOAT})",
                          line)
             if m:
                 r[f"phase_{m.group(1)}_pct"] = float(m.group(6))

@@ -158,16 +158,20 @@ RestoreReport restore_checkpoint(Engine& e, const std::string& path) {
   read_bonds(c, r, rows, e.particles(), h);
 
   apply_walls(w, e.walls());
-  e.settings().domain = Box{row3(domain, 0), row3(domain, 1)};
-  EngineCounters cnt;
-  cnt.rebuilds = counters[0];
-  cnt.dangerous = counters[1];
-  cnt.repartitions = counters[2];
-  cnt.migrated = c.root() ? counters[3] : 0;  // a per-rank count, reported as the sum over ranks
+  e.set_domain(Box{row3(domain, 0), row3(domain, 1)});
+  EngineState st;  // the thermal clock is not in the file: it starts from zero
+  st.time = time;
+  st.step = step;
+  st.dt = dt;
+  st.counters.rebuilds = counters[0];
+  st.counters.dangerous = counters[1];
+  st.counters.repartitions = counters[2];
+  st.counters.migrated = c.root() ? counters[3] : 0;  // a per-rank count, reported as the sum over ranks
+  st.broken_tension = c.root() ? broken[0] : 0;       // totals, as sums over ranks
+  st.broken_shear = c.root() ? broken[1] : 0;
   const std::vector<int> owners(owners32.begin(), owners32.end());
   const bool same_ranks = ranks == c.size;
-  e.restore(std::move(h), time, step, dt, cnt, same_ranks ? &owners : nullptr);
-  e.set_broken_bonds(c.root() ? broken[0] : 0, c.root() ? broken[1] : 0);  // totals, as sums over ranks
+  e.restore(std::move(h), st, same_ranks ? &owners : nullptr);
 
   rep.step = step;
   rep.time = time;

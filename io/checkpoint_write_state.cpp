@@ -130,8 +130,8 @@ void write_engine(Engine& e, const CheckpointMeta& meta, Writer& w) {
   w.scalar("/engine/seed", static_cast<std::uint64_t>(meta.seed));
   w.small("/engine/counters", 1, 4, counters);
   w.small("/engine/domain", 3, 2, domain);
-  const auto [bt, bs] = e.broken_bonds();
-  const std::int64_t broken[2] = {c.sum(bt), c.sum(bs)};
+  const EngineState& st = e.state();
+  const std::int64_t broken[2] = {c.sum(st.broken_tension), c.sum(st.broken_shear)};
   w.small("/engine/broken_bonds", 1, 2, broken);
   const Decomposition& d = e.decomposition();
   std::vector<std::int32_t> owners(d.owner_map().begin(), d.owner_map().end());

@@ -16,6 +16,35 @@ namespace rockdem {
 
 Engine::Engine(const Comm& comm, EngineSettings s) : comm_(comm), s_(std::move(s)) {}
 
+void Engine::set_domain(const Box& domain) {
+  if (initialized_) throw std::logic_error("Engine::set_domain after initialize or restore: the cell grid is laid");
+  s_.domain = domain;
+}
+
+void Engine::set_contact_law(const LinearContactParams& law) {
+  s_.contact = law;
+  rebuild_requested_ = true;
+}
+
+void Engine::set_skin(double skin) {
+  s_.skin = skin;
+  rebuild_requested_ = true;
+}
+
+void Engine::set_timestep(double dt) {
+  s_.dt = dt;
+  rebuild_requested_ = true;
+}
+
+void Engine::set_motion(const MotionParams& motion) { s_.motion = motion; }
+
+void Engine::set_rebalance(int every_rebuilds, double threshold) {
+  s_.rebalance_every = every_rebuilds;
+  s_.rebalance_threshold = threshold;
+}
+
+void Engine::set_thermal_coupling(long every) { s_.thermal.couple_every = every; }
+
 void Engine::initialize() {
   double rmax = 0.0;
   for (std::size_t i = 0; i < p_.n_owned; ++i) rmax = std::max(rmax, p_.r[i]);
@@ -44,17 +73,17 @@ void Engine::repartition() {
   const auto w = decomp_.count_weights(p_.x, p_.n_owned, comm_);
   const long before = comm_.sum(static_cast<long>(p_.n_owned));
   decomp_.partition(w, comm_);
-  counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+  st_.counters.migrated += migrate(p_, hist_, decomp_, comm_);
   const long after = comm_.sum(static_cast<long>(p_.n_owned));
   if (before != after)
     throw std::runtime_error(fmt::format("particle count changed in repartition: {} -> {}", before, after));
-  ++counters_.repartitions;
+  ++st_.counters.repartitions;
   rebuild_requested_ = true;
 }
 
 void Engine::maybe_rebalance() {
   if (comm_.size == 1 || s_.rebalance_every <= 0) return;
-  if (counters_.rebuilds % s_.rebalance_every != 0) return;
+  if (st_.counters.rebuilds % s_.rebalance_every != 0) return;
   const double n = static_cast<double>(p_.n_owned);
   const double avg = comm_.sum(n) / comm_.size;
   const double mx = comm_.max(n);
@@ -79,13 +108,13 @@ void Engine::rebuild() {
   if (halo_ > decomp_.cell_size() * (1.0 + 1e-12)) {
     // Radii grew past what the cell grid was sized for: new grid, new partition.
     decomp_.setup(s_.domain, halo_, comm_);
-    counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+    st_.counters.migrated += migrate(p_, hist_, decomp_, comm_);
     repartition();
   } else {
     maybe_rebalance();
   }
   timers_.next(Phase::kComm);
-  counters_.migrated += migrate(p_, hist_, decomp_, comm_);
+  st_.counters.migrated += migrate(p_, hist_, decomp_, comm_);
   timers_.next(Phase::kNeigh);
   sort_owned_by_cell(p_, hist_, decomp_);
   timers_.next(Phase::kComm);
@@ -96,7 +125,7 @@ void Engine::rebuild() {
   build_wall_list(p_, s_.skin, walls_, s_.contact, hist_, wpairs_);
   for (Wall& w : walls_) w.moved_since_build = 0.0;
   update_timestep();
-  ++counters_.rebuilds;
+  ++st_.counters.rebuilds;
   lists_valid_ = true;
   rebuild_requested_ = false;
   max_disp2_ = 0.0;
@@ -104,10 +133,10 @@ void Engine::rebuild() {
   if (s_.thermal.couple_every > 0) {
     // Conduction inside the step runs at N dt: it must be below the thermal limit.
     const double crit = critical_thermal_now();
-    if (static_cast<double>(s_.thermal.couple_every) * dt_ > crit)
+    if (static_cast<double>(s_.thermal.couple_every) * st_.dt > crit)
       throw std::runtime_error(fmt::format("thermal.couple_every = {} gives a thermal step {:.3e} s above the "
                                            "critical thermal timestep {:.3e} s", s_.thermal.couple_every,
-                                           static_cast<double>(s_.thermal.couple_every) * dt_, crit));
+                                           static_cast<double>(s_.thermal.couple_every) * st_.dt, crit));
   }
 }
 
@@ -137,56 +166,64 @@ void Engine::reduce_wall_loads() {
 
 void Engine::step() {
   if (!initialized_) throw std::logic_error("Engine::step before initialize");
+  run_hooks(HookPoint::kBeforeStep);
   timers_.next(Phase::kIntegrate);
-  const double disp2 = update_positions(p_, dt_);
-  // Walls are replicated, so their travel is the same on every rank; a wall and a
-  // particle approaching each other share the skin, hence the sum.
-  double wall_travel = 0.0;
-  for (Wall& w : walls_) {
-    w.move(dt_);
-    wall_travel = std::max(wall_travel, w.moved_since_build);
-  }
-  max_disp2_ = disp2;
-  const double half_skin = 0.5 * s_.skin;
+  move();
+  run_hooks(HookPoint::kAfterMove);
   timers_.next(Phase::kComm);
-  // Thermal radius growth closes gaps like a displacement (radius_growth_ is global).
-  const bool need =
-      comm_.any(rebuild_requested_ || std::sqrt(max_disp2_) + wall_travel + radius_growth_ > half_skin);
-  if (need) {
-    if (comm_.max(max_disp2_) > s_.skin * s_.skin) ++counters_.dangerous;
+  if (needs_rebuild())
     rebuild();
-  } else {
+  else
     halo_plan_.forward(p_, comm_);
-  }
   timers_.next(Phase::kContact);
-  clear_forces(p_);
-  const long every = s_.thermal.couple_every;
-  const bool heat_now = every > 0 && (step_ + 1) % every == 0;
-  if (heat_now) std::fill(p_.heat.begin(), p_.heat.end(), 0.0);  // conduction fused into the contact loop
-  const std::size_t nb0 = breaks_.size();
-  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, dt_, breaks_, &s_.thermal_law,
-                               heat_now ? 1.0 / s_.thermal.resistance : 0.0);
-  for (std::size_t k = nb0; k < breaks_.size(); ++k) {
-    breaks_[k].time = time_ + dt_;
-    (breaks_[k].mode == BondStatus::kTension ? broken_tension_ : broken_shear_) += 1;
-  }
-  compute_wall_forces(p_, wpairs_, walls_, s_.contact, dt_, loads_);
-  if (heat_now) conduct(static_cast<double>(every) * dt_, true);  // the heat rides on the force reverse
+  const double pipe_inv_eta = conduction_.begin(*this);
+  compute_forces(pipe_inv_eta);
+  conduction_.fuse(*this);
   timers_.next(Phase::kComm);
-  halo_plan_.reverse(p_, comm_);
+  halo_plan_.reverse(p_, comm_);  // ghosts' forces (and heat) to their owners
   reduce_wall_loads();
-  if (heat_now) finish_conduction(static_cast<double>(every) * dt_);
+  conduction_.finish(*this);
+  run_hooks(HookPoint::kAfterForces);
   timers_.next(Phase::kIntegrate);
-  update_velocities(p_, s_.motion, dt_);
-  time_ += dt_;
-  ++step_;
+  update_velocities(p_, s_.motion, st_.dt);
+  st_.time += st_.dt;
+  ++st_.step;
   timers_.next(Phase::kOther);
+  run_hooks(HookPoint::kAfterStep);
+}
+
+void Engine::move() {
+  max_disp2_ = update_positions(p_, st_.dt);
+  for (Wall& w : walls_) w.move(st_.dt);
+}
+
+bool Engine::needs_rebuild() {
+  // Walls are replicated, so their travel is the same on every rank; a wall and a
+  // particle approaching each other share the skin, hence the sum. Thermal radius growth
+  // closes gaps like a displacement (radius_growth_ is global).
+  double wall_travel = 0.0;
+  for (const Wall& w : walls_) wall_travel = std::max(wall_travel, w.moved_since_build);
+  const bool need = comm_.any(rebuild_requested_ ||
+                              std::sqrt(max_disp2_) + wall_travel + radius_growth_ > 0.5 * s_.skin);
+  if (need && comm_.max(max_disp2_) > s_.skin * s_.skin) ++st_.counters.dangerous;
+  return need;
+}
+
+void Engine::compute_forces(double pipe_inv_eta) {
+  clear_forces(p_);
+  const std::size_t nb0 = breaks_.size();
+  tally_ = compute_pair_forces(p_, pairs_, s_.contact, s_.bond_law, st_.dt, breaks_, &s_.thermal_law, pipe_inv_eta);
+  for (std::size_t k = nb0; k < breaks_.size(); ++k) {
+    breaks_[k].time = st_.time + st_.dt;
+    (breaks_[k].mode == BondStatus::kTension ? st_.broken_tension : st_.broken_shear) += 1;
+  }
+  compute_wall_forces(p_, wpairs_, walls_, s_.contact, st_.dt, loads_);
 }
 
 void Engine::run(long steps, const std::function<void(long)>& after_step) {
   for (long k = 0; k < steps; ++k) {
     step();
-    if (after_step) after_step(step_);
+    if (after_step) after_step(st_.step);
   }
 }
 
@@ -198,14 +235,14 @@ long Engine::intact_bonds() const {
 
 void Engine::update_timestep() {
   if (s_.dt > 0.0) {
-    dt_ = s_.dt;
+    st_.dt = s_.dt;
     return;
   }
   // Dashpots lower the stability limit by sqrt(1 + beta^2) - beta (physics.md §4.4).
   const auto f = [](double b) { return std::sqrt(1.0 + b * b) - b; };
   const double dashpot = std::min(f(s_.contact.beta_n), f(s_.contact.beta_s));
   const double crit = dashpot * comm_.min(critical_timestep(p_, pairs_, wpairs_));
-  dt_ = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
+  st_.dt = std::isfinite(crit) ? std::min(s_.dt_safety * crit, s_.dt_max) : s_.dt_max;
 }
 
 long Engine::install_bonds(const BondParams& params) {
@@ -239,8 +276,7 @@ ContactHistory Engine::current_history() const {
   return h;
 }
 
-void Engine::restore(ContactHistory history, double time, long step, double dt, const EngineCounters& counters,
-                     const std::vector<int>* owner_map) {
+void Engine::restore(ContactHistory history, const EngineState& state, const std::vector<int>* owner_map) {
   p_.clear_ghosts();
   hist_ = std::move(history);
   if (hist_.offset.size() != p_.n_owned + 1) throw std::runtime_error("restore: history does not match particles");
@@ -259,10 +295,7 @@ void Engine::restore(ContactHistory history, double time, long step, double dt, 
   const long after = comm_.sum(static_cast<long>(p_.n_owned));
   if (before != after)
     throw std::runtime_error(fmt::format("particle count changed in restore: {} -> {}", before, after));
-  time_ = time;
-  step_ = step;
-  dt_ = dt;
-  counters_ = counters;
+  st_ = state;  // after the distribution, which counts its migrations and repartitions
   initialized_ = true;
   lists_valid_ = false;
   rebuild_requested_ = true;
@@ -286,8 +319,8 @@ GlobalStats Engine::stats() const {
                              vol,
                              static_cast<double>(p_.n_ghost()),
                              static_cast<double>(intact_bonds()),
-                             static_cast<double>(broken_tension_),
-                             static_cast<double>(broken_shear_),
+                             static_cast<double>(st_.broken_tension),
+                             static_cast<double>(st_.broken_shear),
                              static_cast<double>(cf.count)};
   comm_.sum_in_place(buf);
   GlobalStats g;

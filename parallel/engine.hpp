@@ -3,10 +3,13 @@
 // loop, with the decomposition, halo and migration of parallel/.
 //
 // One step (PFC order, physics.md §0):
-//   positions -> [rebuild | forward halo] -> contact forces -> reverse halo
-//   -> wall loads summed over ranks -> velocities -> walls move
-// Scenarios steer between steps (servo walls, radius growth, output).
+//   [before_step] positions and walls move [after_move] -> [rebuild | forward halo]
+//   -> contact forces (+ in-step conduction) -> reverse halo, wall loads summed over ranks
+//   [after_forces] -> velocities [after_step]
+// Scenarios steer by hooks at the bracketed points (parallel/step_hooks.hpp: servo walls,
+// tool motion) and between steps (stage changes, output).
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -22,6 +25,8 @@
 #include "parallel/comm.hpp"
 #include "parallel/decomposition.hpp"
 #include "parallel/halo.hpp"
+#include "parallel/in_step_conduction.hpp"
+#include "parallel/step_hooks.hpp"
 
 namespace rockdem {
 
@@ -78,6 +83,22 @@ struct EngineCounters {
   long migrated = 0;       // particles sent to another rank (this rank)
 };
 
+// The engine's own restorable state besides particles, contact history and walls:
+// Engine::state() reads it, Engine::restore() puts it back. Rank-local values (migrated,
+// the broken-bond totals) are this rank's; a checkpoint stores their sums over ranks and
+// restores them on rank 0, so the sums stay right on any rank count. Checkpoints do not
+// hold the thermal clock (thermal_time, thermal_steps): a restart counts it from zero.
+struct EngineState {
+  double time = 0.0;       // simulated time [s]
+  long step = 0;           // mechanical steps taken
+  double dt = 0.0;         // the timestep in use [s]
+  EngineCounters counters;
+  long broken_tension = 0;  // bonds broken in tension (this rank)
+  long broken_shear = 0;    // bonds broken in shear (this rank)
+  double thermal_time = 0.0;  // conduction time advanced [s]
+  long thermal_steps = 0;     // conduction passes (thermal_step or in the step)
+};
+
 class Engine {
  public:
   Engine(const Comm& comm, EngineSettings s);
@@ -86,13 +107,43 @@ class Engine {
   const ParticleStore& particles() const { return p_; }
   std::vector<Wall>& walls() { return walls_; }
   const std::vector<Wall>& walls() const { return walls_; }
-  EngineSettings& settings() { return s_; }
+  const EngineSettings& settings() const { return s_; }
   const Comm& comm() const { return comm_; }
   const Decomposition& decomposition() const { return decomp_; }
   const PairList& pairs() const { return pairs_; }
   const WallPairList& wall_pairs() const { return wpairs_; }
   PhaseTimers& timers() { return timers_; }
-  const EngineCounters& counters() const { return counters_; }
+  const PhaseTimers& timers() const { return timers_; }
+  const EngineCounters& counters() const { return st_.counters; }
+  const EngineState& state() const { return st_; }
+
+  // --- settings a scenario may change (between steps; each says when it takes effect) ---
+  // The cell grid's extent (particles outside are clamped to it). Only before initialize()
+  // or restore(), which lay the grid over it; throws on an initialized engine.
+  void set_domain(const Box& domain);
+  // The contact law (moduli or stiffnesses, ratio, friction, damping). Forces a rebuild on
+  // the next step: stiffnesses are stored per pair at the build, and the automatic
+  // timestep follows them.
+  void set_contact_law(const LinearContactParams& law);
+  // The neighbour-list skin [m]. Forces a rebuild: the halo width and the lists follow.
+  void set_skin(double skin);
+  // A fixed timestep [s], or 0 for the automatic one. Forces a rebuild, where dt is set.
+  void set_timestep(double dt);
+  // Gravity and damping: read every step, safe between any two steps.
+  void set_motion(const MotionParams& motion);
+  // When to check the balance and repartition: read at every rebuild.
+  void set_rebalance(int every_rebuilds, double threshold);
+  // In-step conduction every N steps (0: off). Safe between steps; the check of N dt
+  // against the critical thermal timestep runs at the next rebuild.
+  void set_thermal_coupling(long every);
+
+  // --- step hooks (parallel/step_hooks.hpp) ---
+  // Calls `fn(engine)` once per step at `at`, timed under `name` (Control phase), until
+  // removed. Not from inside a hook. Register on every rank: a hook may be collective.
+  HookId add_hook(HookPoint at, std::string name, StepHook fn) {
+    return hooks_.add(at, std::move(name), std::move(fn), timers_);
+  }
+  bool remove_hook(HookId id) { return hooks_.remove(id); }
 
   // Partition by particle counts, migrate to owners and build lists. Call once after the
   // initial particles are added (each rank may add any subset; gids must be unique).
@@ -133,26 +184,22 @@ class Engine {
   ThermalStats thermal_stats() const;  // collective
   // Particles, over all ranks, whose pending change |T - temp_ref| has reached `threshold`.
   long count_pending(double threshold) const;  // collective
-  double thermal_time() const { return thermal_time_; }
-  long thermal_steps() const { return thermal_steps_; }
+  double thermal_time() const { return st_.thermal_time; }
+  long thermal_steps() const { return st_.thermal_steps; }
 
   // --- checkpoint support ---
   // The contact history as of now (from the live lists), per owned particle.
   ContactHistory current_history() const;
   // Restart: the caller has filled particles() (owned only, any distribution over ranks)
-  // and `history` for them, and the walls. Restores the clock and counters, distributes
-  // the particles (with `owner_map` when it fits this grid and rank count, so a restart on
-  // the same rank count reproduces the run bit for bit; otherwise a fresh METIS
-  // partition) and schedules a rebuild for the first step. Collective.
-  void restore(ContactHistory history, double time, long step, double dt, const EngineCounters& counters,
-               const std::vector<int>* owner_map);
-  EngineCounters& counters_mut() { return counters_; }
-  // Bonds broken so far on this rank (tension, shear); checkpoints save the sums over ranks.
-  std::pair<long, long> broken_bonds() const { return {broken_tension_, broken_shear_}; }
-  void set_broken_bonds(long tension, long shear) { broken_tension_ = tension, broken_shear_ = shear; }
-  double time() const { return time_; }
-  long step_index() const { return step_; }
-  double dt() const { return dt_; }
+  // and `history` for them, and the walls. Restores `state` (clock, counters, broken-bond
+  // totals, thermal clock), distributes the particles (with `owner_map` when it fits this
+  // grid and rank count, so a restart on the same rank count reproduces the run bit for
+  // bit; otherwise a fresh METIS partition) and schedules a rebuild for the first step.
+  // Collective.
+  void restore(ContactHistory history, const EngineState& state, const std::vector<int>* owner_map);
+  double time() const { return st_.time; }
+  long step_index() const { return st_.step; }
+  double dt() const { return st_.dt; }
   double halo_width() const { return halo_; }
   HaloStats halo_stats() const { return halo_plan_.stats(); }
 
@@ -162,9 +209,16 @@ class Engine {
   long intact_bonds() const;
   void update_timestep();  // collective
   void maybe_rebalance();
+  friend class InStepConduction;  // the engine's in-step conduction pass
+  void move();                    // positions and walls by v dt
+  bool needs_rebuild();           // collective
+  void compute_forces(double pipe_inv_eta);
+  void run_hooks(HookPoint at) {
+    if (!hooks_.empty(at)) hooks_.run(at, *this, timers_);
+  }
   void ensure_lists();                   // collective: rebuild if the lists are stale
-  void conduct(double dt_th, bool in_step);  // one conduction pass (see thermal_step)
-  void finish_conduction(double dt_th);
+  void sum_wall_heat(std::vector<double>& wall_heat);  // walls' heat flows over ranks
+  void advance_temperatures(double dt_th);  // T += dt_th Q / (m c_v) on owners; clock
   double critical_thermal_now();         // the lists must be valid
 
   Comm comm_;
@@ -178,22 +232,37 @@ class Engine {
   ContactHistory hist_;
   std::vector<WallLoad> loads_;
   std::vector<BondBreak> breaks_;
-  long broken_tension_ = 0, broken_shear_ = 0;  // rank-local totals
   PhaseTimers timers_;
-  EngineCounters counters_;
+  StepHooks hooks_;
+  InStepConduction conduction_;
+  EngineState st_;
   ContactTally tally_;
-  double time_ = 0.0;
-  double dt_ = 0.0;
   double halo_ = 0.0;
   double max_disp2_ = 0.0;
-  long step_ = 0;
   double radius_growth_ = 0.0;  // largest thermal radius growth since the last build [m]
-  double thermal_time_ = 0.0;
-  long thermal_steps_ = 0;
   ThermalTally thermal_tally_;
   bool rebuild_requested_ = true;
   bool initialized_ = false;
   bool lists_valid_ = false;
+};
+
+// A hook for the life of a scope (a loading stage, a servo phase): removed on destruction,
+// also when the stage ends by an exception. The engine must outlive it.
+class ScopedHook {
+ public:
+  ScopedHook(Engine& e, HookPoint at, std::string name, StepHook fn)
+      : e_(&e), id_(e.add_hook(at, std::move(name), std::move(fn))) {}
+  ~ScopedHook() {
+    if (e_) e_->remove_hook(id_);
+  }
+  ScopedHook(ScopedHook&& o) noexcept : e_(std::exchange(o.e_, nullptr)), id_(o.id_) {}
+  ScopedHook(const ScopedHook&) = delete;
+  ScopedHook& operator=(const ScopedHook&) = delete;
+  ScopedHook& operator=(ScopedHook&&) = delete;
+
+ private:
+  Engine* e_;
+  HookId id_;
 };
 
 }  // namespace rockdem

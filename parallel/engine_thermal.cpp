@@ -4,9 +4,9 @@
 //
 // Communication per thermal_step: the temperatures forward to the ghosts (one double per
 // ghost), the heat back to the owners (one double per ghost), and one allreduce of the
-// walls' heat flows. Inside Engine::step (thermal.couple_every = N) the temperatures already
-// travel with the step's forward update and the heat with its force reverse, so conduction
-// adds no message.
+// walls' heat flows. Inside Engine::step (thermal.couple_every = N, parallel/in_step_conduction)
+// the temperatures already travel with the step's forward update and the heat with its
+// force reverse, so conduction adds no message.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -39,45 +39,38 @@ void Engine::ensure_lists() {
   if (comm_.any(!lists_valid_ || rebuild_requested_ || radius_growth_ > 0.5 * s_.skin)) rebuild();
 }
 
-void Engine::conduct(double dt_th, bool in_step) {
-  timers_.next(Phase::kHeat);
-  std::vector<double> wall_heat;
-  if (in_step) {
-    // The ball-ball pipes were summed into p.heat by the contact loop of this step.
-    thermal_tally_.pipes = tally_.touching;
-    thermal_tally_.wall_pipes = accumulate_wall_pipe_heat(p_, wpairs_, walls_, s_.thermal, wall_heat);
-  } else {
-    zero_heat(p_, 0);
-    thermal_tally_ = accumulate_pipe_heat(p_, pairs_, wpairs_, walls_, s_.thermal, wall_heat);
-  }
+void Engine::sum_wall_heat(std::vector<double>& wall_heat) {
+  // Only walls with a temperature exchange heat: with none, the allreduce is skipped.
   bool hot_walls = false;
   for (const Wall& w : walls_) hot_walls |= w.temperature.has_value();
-  if (hot_walls) {
-    timers_.next(Phase::kComm);
-    comm_.sum_in_place(wall_heat);
-    for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].heat_flow = wall_heat[w];
-  }
-  if (!in_step) {
-    timers_.next(Phase::kComm);
-    halo_plan_.reverse_if(p_, comm_, heat_field);
-    finish_conduction(dt_th);
-  }
+  if (!hot_walls) return;
+  timers_.next(Phase::kComm);
+  comm_.sum_in_place(wall_heat);
+  for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].heat_flow = wall_heat[w];
 }
 
-void Engine::finish_conduction(double dt_th) {
+void Engine::advance_temperatures(double dt_th) {
   timers_.next(Phase::kHeat);
   update_temperatures(p_, s_.thermal.specific_heat, dt_th);
   zero_heat(p_, p_.n_owned);  // ghosts' shares are summed: later reverses must add nothing
-  thermal_time_ += dt_th;
-  ++thermal_steps_;
-  if (s_.thermal.couple_every > 0 && s_.thermal.couple_expansion) apply_thermal_strains(1.0);
+  st_.thermal_time += dt_th;
+  ++st_.thermal_steps;
 }
 
 void Engine::thermal_step(double dt_th) {
   ensure_lists();
   timers_.next(Phase::kComm);
   halo_plan_.forward_if(p_, comm_, temperature_fields);
-  conduct(dt_th, false);
+  timers_.next(Phase::kHeat);
+  zero_heat(p_, 0);
+  std::vector<double> wall_heat;
+  thermal_tally_ = accumulate_pipe_heat(p_, pairs_, wpairs_, walls_, s_.thermal, wall_heat);
+  sum_wall_heat(wall_heat);
+  timers_.next(Phase::kComm);
+  halo_plan_.reverse_if(p_, comm_, heat_field);
+  advance_temperatures(dt_th);
+  // With the conduction coupled to the mechanics, every conduction pass expands at once.
+  if (s_.thermal.couple_every > 0 && s_.thermal.couple_expansion) apply_thermal_strains(1.0);
   timers_.next(Phase::kOther);
 }
 

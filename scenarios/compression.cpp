@@ -54,7 +54,7 @@ int run_compression(RunContext& ctx) {
   CsvWriter curves((ctx.out / "curves.csv").string(), curve_columns(), ctx.comm.root());
   CsvWriter cracks((ctx.out / "cracks.csv").string(), crack_columns(), ctx.comm.root());
   const LabOutcome o = lab.run(setup.micro, curves, cracks);
-  const std::string table = timing_report(lab.engine(), lab.elapsed(), lab.engine().step_index());
+  const std::string table = timing_report(lab.engine(), lab.engine().step_index());
   if (ctx.comm.root()) {
     log::info("{}", table);
     write_text_atomic(ctx.out / "timing.txt", table);

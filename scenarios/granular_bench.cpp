@@ -109,7 +109,7 @@ int run_granular_bench(RunContext& ctx) {
   const double rss0 = peak_rss_bytes();
   Engine e(ctx.comm, es);
   Container box(e, Container::Shape::kBox, size, es.contact.fric);
-  e.settings().domain = box.bounding_box(2e-3);
+  e.set_domain(box.bounding_box(2e-3));
   const long n = read_packing(ctx.comm, e.particles(), packing, density);
   if (conduction) {
     ParticleStore& p = e.particles();
@@ -128,7 +128,7 @@ int run_granular_bench(RunContext& ctx) {
   if (paired) {
     for (long k = 0; k < steps; k += block) {
       const int on = static_cast<int>((k / block) % 2);
-      e.settings().thermal.couple_every = on;
+      e.set_thermal_coupling(on);
       const auto b0 = std::chrono::steady_clock::now();
       e.run(std::min(block, steps - k));
       ctx.comm.barrier();
@@ -141,7 +141,7 @@ int run_granular_bench(RunContext& ctx) {
   ctx.comm.barrier();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = ctx.comm.sum(process_cpu_seconds() - cpu0);  // over the ranks
-  const std::string table = timing_report(e, secs, steps);
+  const std::string table = timing_report(e, steps);
   const double rss = ctx.comm.sum(peak_rss_bytes() - rss0);
   const double rate = static_cast<double>(n) * steps / secs;
   // Halo and balance figures for a weak-scaling model: per-rank owned and ghost counts,

@@ -125,7 +125,7 @@ int run_heat(RunContext& ctx) {
     s.broken_shear += stages.back().broken_shear;
     stages.push_back(s);
   }
-  const std::string table = timing_report(e, lab.elapsed(), e.step_index());
+  const std::string table = timing_report(e, e.step_index());
   if (ctx.comm.root()) {
     std::string md = "# Heating a bonded specimen from its walls\n\n" + resolution(setup, bonded.particles) + "\n\n";
     md += fmt::format("Walls {} during heating; thermal parameters: eta = {:.4g} K/(W m), c_v = {:.4g} J/(kg K), "
@@ -276,7 +276,7 @@ int run_hot_compression(RunContext& ctx) {
     res.push_back(lab.run(setup.micro, curves, cracks, static_cast<int>(k) * per_t, cond));
     heat.push_back(h);
   }
-  const std::string table = timing_report(lab.engine(), lab.elapsed(), lab.engine().step_index());
+  const std::string table = timing_report(lab.engine(), lab.engine().step_index());
   if (ctx.comm.root()) {
     std::string md = fmt::format("# UCS and triaxial tests on heated specimens ({})\n\n",
                                  cooled ? fmt::format("tested after cooling back to {:.0f} C", hs.start - kZeroC)

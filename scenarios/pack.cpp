@@ -54,7 +54,7 @@ int run_pack(RunContext& ctx) {
   std::uint64_t seed = ctx.seed;
   PackPosition from;
   if (restart_path.empty()) {
-    e.settings().domain = box.bounding_box(2.0 * spec.radius_max);
+    e.set_domain(box.bounding_box(2.0 * spec.radius_max));
     scale0 = box.generate(e, spec, ps.porosity, seed);
     log::info("pack: {} particles in a {} of {:.4g} x {:.4g} x {:.4g} m, initial radius scale {:.3f}, {} ranks",
               ctx.comm.sum(static_cast<long>(e.particles().n_owned)),
@@ -84,7 +84,7 @@ int run_pack(RunContext& ctx) {
   ck.start(e);
   PackResult res = run_pack_stages(e, box, spec, ps, scale0, seed, rec, snaps, &ck, from);
   if (res.stopped) {
-    const std::string table = timing_report(e, rec.elapsed(), e.step_index());
+    const std::string table = timing_report(e, e.step_index());
     if (ctx.comm.root()) write_text_atomic(ctx.out / "timing.txt", table);
     log::info("pack: stopped on {} at step {} (t = {:.6g} s); checkpoint {}", ck.stop_reason(), e.step_index(),
               e.time(), ck.last_path());
@@ -93,14 +93,17 @@ int run_pack(RunContext& ctx) {
   }
 
   const double loop = rec.elapsed();
-  snaps.write(ctx.comm, e.particles(), e.step_index(), e.time());
-  write_packing(ctx.comm, e.particles(), (ctx.out / "packing.txt").string());
-  if (lammps_data) {
-    const Box bb = box.bounding_box(0.0);
-    const double lo[3] = {bb.lo.x(), bb.lo.y(), bb.lo.z()}, hi[3] = {bb.hi.x(), bb.hi.y(), bb.hi.z()};
-    write_lammps_data(ctx.comm, e.particles(), (ctx.out / "packing.lammps").string(), spec.density, lo, hi);
+  {
+    const ScopedPhase output(e.timers(), Phase::kOutput);
+    snaps.write(ctx.comm, e.particles(), e.step_index(), e.time());
+    write_packing(ctx.comm, e.particles(), (ctx.out / "packing.txt").string());
+    if (lammps_data) {
+      const Box bb = box.bounding_box(0.0);
+      const double lo[3] = {bb.lo.x(), bb.lo.y(), bb.lo.z()}, hi[3] = {bb.hi.x(), bb.hi.y(), bb.hi.z()};
+      write_lammps_data(ctx.comm, e.particles(), (ctx.out / "packing.lammps").string(), spec.density, lo, hi);
+    }
   }
-  const std::string table = timing_report(e, loop, e.step_index());
+  const std::string table = timing_report(e, e.step_index());
   const GlobalStats g = e.stats();
   const ContainerState cs = box.measure(e, g.ball_volume);
   if (ctx.comm.root()) {

@@ -99,6 +99,15 @@ void Container::servo_lateral(Engine& e, const ContainerState& s, const ServoPar
   }
 }
 
+StepHook Container::servo_hook(const ServoParams& lateral, const ServoParams& axial) const {
+  // Volume-free quantities only: the ball volume is not needed to servo.
+  return [this, lateral, axial](Engine& e) { servo(e, measure(e, 1.0), lateral, axial); };
+}
+
+StepHook Container::lateral_servo_hook(const ServoParams& lateral) const {
+  return [this, lateral](Engine& e) { servo_lateral(e, measure(e, 1.0), lateral); };
+}
+
 void Container::remove_lateral(Engine& e) const {
   for (int w : lateral_) {
     std::visit(

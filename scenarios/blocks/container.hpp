@@ -40,6 +40,11 @@ class Container {
   void servo(Engine& e, const ContainerState& s, const ServoParams& lateral, const ServoParams& axial) const;
   // Only the lateral walls (platens keep their velocities): triaxial confinement.
   void servo_lateral(Engine& e, const ContainerState& s, const ServoParams& lateral) const;
+  // The same as per-step controllers for HookPoint::kAfterForces (the wall loads of the
+  // step just computed; the velocities apply from the next step's move). They refer to
+  // this container, which must outlive them.
+  StepHook servo_hook(const ServoParams& lateral, const ServoParams& axial) const;
+  StepHook lateral_servo_hook(const ServoParams& lateral) const;
   void stop(Engine& e) const;
   // Move the lateral walls out of reach (UCS: no confinement).
   void remove_lateral(Engine& e) const;

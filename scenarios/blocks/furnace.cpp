@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -73,11 +74,12 @@ std::vector<int> heater_walls(const Container& box) {
 long relax(Engine& e, const Container& box, const HeatingSettings& hs) {
   const ServoParams sp{hs.servo_stress, hs.servo_alpha, hs.servo_vmax};
   if (!hs.servo_walls) box.stop(e);
+  std::optional<ScopedHook> servo;
+  if (hs.servo_walls) servo.emplace(e, HookPoint::kAfterForces, "servo walls", box.servo_hook(sp, sp));
   long k = 0;
   while (k < hs.relax_steps) {
     e.step();
     ++k;
-    if (hs.servo_walls) box.servo(e, box.measure(e, 1.0), sp, sp);
     if (k >= hs.relax_min && k % 25 == 0 && e.stats().unbalanced_ratio() < hs.relax_ratio) break;
   }
   box.stop(e);
@@ -109,6 +111,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   double t = 0.0, q_peak = 0.0;
   auto record = [&](const ThermalStats& ts, double tw) {
     if (!rec) return;
+    const ScopedPhase output(e.timers(), Phase::kOutput);
     const GlobalStats g = e.stats();
     const ContainerState cs = box.measure(e, g.ball_volume);
     double q = 0.0;
@@ -143,8 +146,10 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
       if (rec) write_breaks(e, stage, t_offset + t, rec->cracks);
     }
     if (rec && (out.thermal_steps % hs.record_every == 0 || done)) record(ts, tw);
-    if (rec && std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end())
+    if (rec && std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end()) {
+      const ScopedPhase output(e.timers(), Phase::kOutput);
       rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, t_offset + t);
+    }
     progress.update(out.thermal_steps, t,
                     fmt::format("wall {:.1f} K, T {:.1f}..{:.1f} K, {} strain increments", tw, ts.t_min, ts.t_max,
                                 out.strain_increments));
@@ -169,6 +174,7 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   for (std::size_t i = 0; i < e.particles().n_owned; ++i) cold += std::abs(e.particles().temp[i] - target) > 1.0;
   out.unheated = e.comm().sum(cold);
   if (rec) {
+    const ScopedPhase output(e.timers(), Phase::kOutput);
     rec->time_offset = out.time;
     rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, out.time);
   }

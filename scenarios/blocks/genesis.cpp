@@ -48,6 +48,7 @@ PackRecorder::PackRecorder(RunContext& ctx, Engine& e, const Container& box, lon
       progress_("pack", 0, 10.0) {}
 
 void PackRecorder::record(int stage, const ContainerState& cs, const GlobalStats& g) {
+  const ScopedPhase output(e_.timers(), Phase::kOutput);
   csv_.row({static_cast<double>(e_.step_index()), e_.time(), e_.dt(), static_cast<double>(stage), cs.porosity,
             g.coordination(), g.unbalanced_ratio(), cs.sigma_lateral, cs.sigma_top, cs.sigma_bottom, cs.width,
             cs.height, g.kinetic, static_cast<double>(g.contacts), static_cast<double>(g.wall_contacts),
@@ -70,11 +71,12 @@ void set_radius_scale(Engine& e, const ParticleSpec& spec, double scale, std::ui
 enum class CycleEnd { kDone, kLimit, kStopped };
 
 // Run up to max_steps (of which `done_before` were taken before a restart), checking every
-// check_every steps; ends when done(state, stats). After each step's steering the state is
-// consistent: the checkpointer may write it (save(steps done)) or stop the run.
-template <class Done, class Steer, class Save>
+// check_every steps; ends when done(state, stats). The stage's controllers are step hooks,
+// so after each step the state is consistent: the checkpointer may write it (save(steps
+// done)) or stop the run.
+template <class Done, class Save>
 CycleEnd cycle(Engine& e, const Container& box, int stage, long max_steps, const PackSettings& ps, PackRecorder& rec,
-               SnapshotSeries& snaps, Done done, Steer steer, long done_before, Checkpointer* ck, Save save) {
+               SnapshotSeries& snaps, Done done, long done_before, Checkpointer* ck, Save save) {
   const long start = e.step_index() - done_before;
   while (e.step_index() - start < max_steps) {
     e.step();
@@ -85,14 +87,19 @@ CycleEnd cycle(Engine& e, const Container& box, int stage, long max_steps, const
       const GlobalStats g = e.stats();
       const ContainerState cs = box.measure(e, g.ball_volume);
       if (out) rec.record(stage, cs, g);
-      if (ps.snapshot_every > 0 && k % ps.snapshot_every == 0) snaps.write(e.comm(), e.particles(), k, e.time());
+      if (ps.snapshot_every > 0 && k % ps.snapshot_every == 0) {
+        const ScopedPhase output(e.timers(), Phase::kOutput);
+        snaps.write(e.comm(), e.particles(), k, e.time());
+      }
       rec.progress().update(k, e.time(),
                             fmt::format("stage {} porosity {:.4f} Z {:.2f} ratio {:.2e} sigma {:.3g} Pa", stage,
                                         cs.porosity, g.coordination(), g.unbalanced_ratio(), cs.mean_stress()));
       if (check && done(cs, g)) return CycleEnd::kDone;
     }
-    steer();
-    if (ck && ck->maybe_write(e, [&] { return save(e.step_index() - start); })) return CycleEnd::kStopped;
+    if (ck) {
+      const ScopedPhase output(e.timers(), Phase::kOutput);
+      if (ck->maybe_write(e, [&] { return save(e.step_index() - start); })) return CycleEnd::kStopped;
+    }
   }
   return CycleEnd::kLimit;
 }
@@ -130,7 +137,6 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
   rec.progress().set_interval(ps.progress_seconds);
   PackResult res;
   auto never = [](const ContainerState&, const GlobalStats&) { return false; };
-  auto nothing = [] {};
   // The checkpointed position while inside stage `stage` (growth step `growth`).
   auto at = [&](int stage, int growth, bool converged) {
     return [=](long steps_done) { return PackPosition{stage, growth, steps_done, converged}.to_state(scale0); };
@@ -142,7 +148,7 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
       const long before = k == pos.growth ? pos.steps_done : 0;
       // A restart inside growth step k has its radii already (they are in the checkpoint).
       if (before == 0) set_radius_scale(e, spec, scale0 + (1.0 - scale0) * k / ps.growth_stages, seed);
-      if (cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, nothing, before, ck, at(1, k, false)) ==
+      if (cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, before, ck, at(1, k, false)) ==
           CycleEnd::kStopped)
         return {false, true};
     }
@@ -151,8 +157,8 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
   // Stage 2: cycle to equilibrium at the true radii.
   if (pos.stage == 2) {
     auto settled = [&](const ContainerState&, const GlobalStats& g) { return g.unbalanced_ratio() < ps.ratio_tol; };
-    const CycleEnd end = cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, nothing, pos.steps_done, ck,
-                               at(2, 0, false));
+    const CycleEnd end =
+        cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, pos.steps_done, ck, at(2, 0, false));
     if (end == CycleEnd::kStopped) return {false, true};
     pos = {3, 0, 0, end == CycleEnd::kDone};
   }
@@ -165,12 +171,9 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
       return std::abs(cs.sigma_lateral - ps.stress) < tol && std::abs(cs.sigma_top - ps.stress) < tol &&
              std::abs(cs.sigma_bottom - ps.stress) < tol && g.unbalanced_ratio() < ps.ratio_tol;
     };
-    auto steer = [&] {
-      const ContainerState cs = box.measure(e, 1.0);  // volume-free quantities only
-      box.servo(e, cs, sp, sp);
-    };
-    const CycleEnd end = cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, steer, pos.steps_done, ck,
-                               at(3, 0, pos.converged));
+    const ScopedHook servo(e, HookPoint::kAfterForces, "servo walls", box.servo_hook(sp, sp));
+    const CycleEnd end =
+        cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, pos.steps_done, ck, at(3, 0, pos.converged));
     if (end == CycleEnd::kStopped) return {false, true};
     res.converged = end == CycleEnd::kDone;
     box.stop(e);

@@ -72,7 +72,7 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   engine_ = std::make_unique<Engine>(ctx.comm, es);
   Engine& e = *engine_;
   box_ = std::make_unique<Container>(e, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
-  e.settings().domain = box_->bounding_box(2.0 * setup.spec.radius_max);
+  e.set_domain(box_->bounding_box(2.0 * setup.spec.radius_max));
   scale0_ = box_->generate(e, setup.spec, setup.pack.porosity, ctx.seed);
   e.initialize();
   lattice_ = SpecimenState::save(e);
@@ -86,12 +86,14 @@ void Lab::genesis(double material_emod) {
   Engine& e = *engine_;
   // A re-genesis starts from the lattice with the settings of the first one (bonding may
   // have widened the skin and changed the stiffness ratio), so it is the genesis a fresh
-  // run makes for this modulus.
-  e.settings() = genesis_settings_;
+  // run makes for this modulus. (The bond law bonding set matters only to bonds, and the
+  // lattice has none.)
+  LinearContactParams law = genesis_settings_.contact;
+  law.emod = setup_.pack_emod;
+  e.set_contact_law(law);
+  e.set_skin(genesis_settings_.skin);
   if (geneses_ > 0) lattice_.load(e);
   ++geneses_;
-  LinearContactParams& law = e.settings().contact;
-  law.emod = setup_.pack_emod;
   PackSettings ps = setup_.pack;
   ps.stress = setup_.pack.stress * setup_.pack_emod / material_emod;
   log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",
@@ -117,12 +119,11 @@ LabOutcome Lab::bond(const MicroParams& m) {
   // PFC where each material is made with its own stiffness.
   const double f = m.emod / packed_for_emod_;
   if (f > setup_.regenesis_factor || f < 1.0 / setup_.regenesis_factor) genesis(m.emod);
-  LinearContactParams& law = e.settings().contact;
+  LinearContactParams law = e.settings().contact;
   law.emod = m.emod;
   law.kratio = m.kratio;
   law.fric = m.fric;
-  e.settings().bond_law.mcf = m.bond.effective_mcf();
-  e.settings().bond_law.tan_phi = m.bond.tan_phi();
+  e.set_contact_law(law);  // the bond law comes with the bonds (install_bonds)
   packed_.load(e);
   LabOutcome out;
   out.locked_in_stress = locked_in_stress(m.emod);

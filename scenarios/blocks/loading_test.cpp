@@ -22,6 +22,7 @@ std::vector<std::string> crack_columns() {
 }
 
 void write_breaks(Engine& e, int index, std::optional<double> time, CsvWriter& cracks) {
+  const ScopedPhase output(e.timers(), Phase::kOutput);
   std::vector<double> mine;
   for (const BondBreak& b : e.take_breaks())
     mine.insert(mine.end(), {static_cast<double>(index), time.value_or(b.time), static_cast<double>(b.a),
@@ -85,11 +86,12 @@ class RadialGauge {
 long servo_all(Engine& e, const Container& box, const ServoParams& sp, double tol, long steps_max, bool& converged) {
   converged = false;
   long k = 0;
+  const ScopedHook servo(e, HookPoint::kAfterForces, "servo walls", box.servo_hook(sp, sp));
   while (k < steps_max) {
     e.step();
-    const ContainerState cs = box.measure(e, 1.0);
-    box.servo(e, cs, sp, sp);
-    if (k++ % 50 == 0 && std::abs(cs.sigma_lateral - sp.target) < tol && std::abs(cs.sigma_top - sp.target) < tol &&
+    if (k++ % 50 != 0) continue;
+    const ContainerState cs = box.measure(e, 1.0);  // what the servo read
+    if (std::abs(cs.sigma_lateral - sp.target) < tol && std::abs(cs.sigma_top - sp.target) < tol &&
         std::abs(cs.sigma_bottom - sp.target) < tol) {
       converged = true;
       break;
@@ -172,11 +174,12 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   // steps that way): a peak counts once the stress has doubled from the first point.
   double first_stress = -1;
   const long start = e.step_index();
+  std::optional<ScopedHook> confine;  // triaxial: the lateral servo holds sigma3
+  if (sigma3 > 0.0) confine.emplace(e, HookPoint::kAfterForces, "servo lateral", box.lateral_servo_hook(lateral));
   for (long k = 1; k <= ls.max_steps; ++k) {
     e.step();
     const ContainerState cs = box.measure(e, 1.0);
     if (sigma3 > 0.0) {
-      box.servo_lateral(e, cs, lateral);
       if (k > 100) res.confinement_error = std::max(res.confinement_error, std::abs(cs.sigma_lateral - sigma3) / sigma3);
     }
     if (k % ls.record_every != 0) continue;
@@ -187,9 +190,12 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     const double er = sigma3 > 0.0 ? (0.5 * cs.width - r0) / r0 : gauge.strain(e);
     res.curve.push_back({ea, sa, er});
     const long ct = g.broken_tension - g0.broken_tension, csh = g.broken_shear - g0.broken_shear;
-    curve.row({static_cast<double>(test_index), sigma3, static_cast<double>(e.step_index()), e.time(), ea, sa, er,
-               ea - 2.0 * er, cs.sigma_lateral, static_cast<double>(ct), static_cast<double>(csh),
-               static_cast<double>(g.bonds), g.unbalanced_ratio()});
+    {
+      const ScopedPhase output(e.timers(), Phase::kOutput);
+      curve.row({static_cast<double>(test_index), sigma3, static_cast<double>(e.step_index()), e.time(), ea, sa, er,
+                 ea - 2.0 * er, cs.sigma_lateral, static_cast<double>(ct), static_cast<double>(csh),
+                 static_cast<double>(g.bonds), g.unbalanced_ratio()});
+    }
     write_breaks(e, test_index, std::nullopt, cracks);
     if (first_stress < 0) first_stress = std::max(sa, 0.0);
     if (sa > peak) {
@@ -204,6 +210,7 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     res.cracks_shear = csh;
     if ((past_peak && sa < ls.post_peak_fraction * peak) || ea > ls.max_strain) break;
   }
+  confine.reset();
   box.stop(e);
   res.steps = e.step_index() - start;
   res.peak_found = past_peak;

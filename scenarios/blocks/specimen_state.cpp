@@ -8,10 +8,7 @@ SpecimenState SpecimenState::save(const Engine& e) {
   s.particles = e.particles();
   s.particles.resize(s.particles.n_owned);
   s.walls = e.walls();
-  s.time = e.time();
-  s.dt = e.dt();
-  s.step = e.step_index();
-  s.counters = e.counters();
+  s.engine = e.state();
   s.owners = e.decomposition().owner_map();
   return s;
 }
@@ -19,7 +16,7 @@ SpecimenState SpecimenState::save(const Engine& e) {
 void SpecimenState::load(Engine& e) const {
   e.particles() = particles;
   e.walls() = walls;
-  e.restore(history, time, step, dt, counters, &owners);
+  e.restore(history, engine, &owners);
 }
 
 }  // namespace rockdem

@@ -1,7 +1,7 @@
 #pragma once
 // An in-memory copy of an engine's state (particles, contact and bond history, walls,
-// clock, partition), so several lab tests can start from the same specimen. Uses the
-// same restore path as checkpoints.
+// EngineState: clock, counters, broken-bond totals, thermal clock; partition), so several
+// lab tests can start from the same specimen. Uses the same restore path as checkpoints.
 #include <vector>
 
 #include "parallel/engine.hpp"
@@ -12,9 +12,7 @@ struct SpecimenState {
   ParticleStore particles;  // owned particles only
   ContactHistory history;
   std::vector<Wall> walls;
-  double time = 0, dt = 0;
-  long step = 0;
-  EngineCounters counters;
+  EngineState engine;
   std::vector<int> owners;
 
   static SpecimenState save(const Engine& e);

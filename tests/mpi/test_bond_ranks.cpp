@@ -176,8 +176,7 @@ TEST_CASE("bonds and their strengths are identical on 1 rank and on all ranks, a
     // Carry every particle across the box (most change owner) and rebuild; with a rebalance
     // threshold of 1 every rebuild also repartitions with METIS (rank count > 1). The bond
     // records must travel with the particle histories.
-    e.settings().rebalance_every = 1;
-    e.settings().rebalance_threshold = 1.0;
+    e.set_rebalance(1, 1.0);
     for (int round = 0; round < 4; ++round) {
       for (std::size_t i = 0; i < e.particles().n_owned; ++i)
         e.particles().x[i].x() += 0.3 * kNSide * kSpacing * (round % 2 ? -1 : 1);

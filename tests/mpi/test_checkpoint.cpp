@@ -78,7 +78,7 @@ EngineSettings settings() {
 std::unique_ptr<Engine> make_engine(const Comm& c, std::unique_ptr<Container>& box, bool empty) {
   auto e = std::make_unique<Engine>(c, settings());
   box = std::make_unique<Container>(*e, Container::Shape::kCylinder, kSize, 0.3);
-  e->settings().domain = box->bounding_box(1.2e-3);
+  e->set_domain(box->bounding_box(1.2e-3));
   std::get<PlaneWall>(e->walls()[box->top()].shape).velocity = Vec3(0, 0, -0.02);
   std::get<CylinderWall>(e->walls()[box->lateral()[0]].shape).radial_velocity = -0.005;
   e->walls()[box->bottom()].temperature = 350.0;
@@ -525,7 +525,7 @@ TEST_CASE("checkpoints are written by steps and by simulated time", "[mpi][check
   TempDir dir("ckpt_every");
   std::unique_ptr<Container> box;
   auto e = make_engine(w, box, false);
-  e->settings().dt = 1e-7;
+  e->set_timestep(1e-7);
   e->initialize();
   CheckpointSettings s;
   s.dir = dir.file("ck");

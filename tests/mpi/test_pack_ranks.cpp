@@ -40,7 +40,7 @@ Macro pack_small(const Comm& comm, const std::filesystem::path& out, std::uint64
   make_output_dir(comm, out);
   Engine e(comm, es);
   Container box(e, ps.shape, ps.size, 0.0);
-  e.settings().domain = box.bounding_box(2.0 * spec.radius_max);
+  e.set_domain(box.bounding_box(2.0 * spec.radius_max));
   const double s0 = box.generate(e, spec, ps.porosity, seed);
   e.initialize();
   RunContext ctx{comm, cfg, out, seed, "test"};

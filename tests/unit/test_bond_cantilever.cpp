@@ -118,9 +118,8 @@ Result simulate(const Chain& c) {
   bp.gap = 1e-12;
   REQUIRE(e.install_bonds(bp) == c.n - 1);
   // dt = 0.5 of the bonded critical step (install_bonds does not refresh the engine's dt; the
-  // rebuild requested here applies the fixed value from the first step on, while v = 0).
-  e.settings().dt = 0.5 * critical_timestep(e.particles(), e.pairs(), e.wall_pairs());
-  e.request_rebuild();
+  // rebuild set_timestep requests applies the fixed value from the first step on, while v = 0).
+  e.set_timestep(0.5 * critical_timestep(e.particles(), e.pairs(), e.wall_pairs()));
 
   Result res;
   const int tip = c.n - 1;

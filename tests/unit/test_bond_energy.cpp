@@ -151,8 +151,7 @@ Outcome run_lattice(bool confined) {
   Outcome out;
   out.dt = 0.5 * critical_timestep(e.particles(), e.pairs(), e.wall_pairs());
   const double dt = out.dt;
-  e.settings().dt = dt;
-  e.request_rebuild();  // applies dt from the next step; v = 0 so the stale-dt move is null
+  e.set_timestep(dt);  // a rebuild applies dt from the next step; v = 0 so the stale-dt move is null
 
   if (confined) {
     e.step();
@@ -164,7 +163,9 @@ Outcome run_lattice(bool confined) {
     REQUIRE(fmax <= 1e-9 * kn * delta0);
   } else {
     e.run(6000);  // relax to the self-equilibrated state
-    e.settings().motion.local_damping = 0.0;
+    MotionParams free = e.settings().motion;
+    free.local_damping = 0.0;
+    e.set_motion(free);
   }
   for (const BondState& b : e.pairs().bonds) out.max_bond_fn0 = std::max(out.max_bond_fn0, std::abs(b.fn));
   // Random velocities: displacement amplitude ~ v0/w ~ 5e-8 m << overlap 1.7e-6 m.
