@@ -263,7 +263,7 @@ int run_calibrate(RunContext& ctx) {
   }
   m = best_m;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  run.write_timing(lab.engine(), seconds, lab.engine().step_index());
+  run.write_timing(lab.engine(), lab.engine().step_index());
   if (ctx.comm.root()) {
     const Measured x = measure(best);
     std::string md = fmt::format("Calibration {} after {} iteration(s) (tolerance {:.1f} %), {} particles, {} ranks, {:.0f} s.\n\n",

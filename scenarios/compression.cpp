@@ -16,7 +16,7 @@ int run_compression(RunContext& ctx) {
   CsvWriter curves((ctx.out / "curves.csv").string(), curve_columns(), ctx.comm.root());
   CsvWriter cracks((ctx.out / "cracks.csv").string(), crack_columns(), ctx.comm.root());
   const LabOutcome o = lab.run(setup.micro, curves, cracks);
-  run.write_timing(lab.engine(), lab.elapsed(), lab.engine().step_index());
+  run.write_timing(lab.engine(), lab.engine().step_index());
   run.write_json("summary.json", lab_summary(o, lab.elapsed(), ctx.comm.size));
   const std::string t1 = table1_markdown(o);
   run.write_text("table1.md", t1);

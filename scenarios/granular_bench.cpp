@@ -107,7 +107,7 @@ int run_granular_bench(RunContext& ctx) {
   const double rss0 = peak_rss_bytes();
   Engine e(ctx.comm, es);
   Container box(e, Container::Shape::kBox, size, es.contact.fric);
-  e.settings().domain = box.bounding_box(2e-3);
+  e.set_domain(box.bounding_box(2e-3));
   const long n = read_packing(ctx.comm, e.particles(), packing, density);
   if (conduction) {
     ParticleStore& p = e.particles();
@@ -126,7 +126,7 @@ int run_granular_bench(RunContext& ctx) {
   if (paired) {
     for (long k = 0; k < steps; k += block) {
       const int on = static_cast<int>((k / block) % 2);
-      e.settings().thermal.couple_every = on;
+      e.set_thermal_coupling(on);
       const auto b0 = std::chrono::steady_clock::now();
       e.run(std::min(block, steps - k));
       ctx.comm.barrier();
@@ -156,7 +156,7 @@ int run_granular_bench(RunContext& ctx) {
             {"busy_seconds", spread(busy)}};
   const ThermalStats ts = e.thermal_stats();  // collective
   const GlobalStats gs = e.stats();            // collective
-  run.write_timing(e, secs, steps);
+  run.write_timing(e, steps);
   if (ctx.comm.root()) {
     if (paired && n_blocks[0] > 0 && n_blocks[1] > 0) {
       const double off = t_blocks[0] / n_blocks[0], on = t_blocks[1] / n_blocks[1];

@@ -38,7 +38,7 @@ HeatingOutcome state_before_heating(Engine& e, const Container& box, double star
   return s0;
 }
 
-std::string heating_markdown(const LabSetup& setup, long particles, Engine& e, const HeatingSettings& hs,
+std::string heating_markdown(const LabSetup& setup, long particles, const Engine& e, const HeatingSettings& hs,
                              const std::vector<HeatingOutcome>& stages) {
   const ThermalParams& th = e.settings().thermal;
   std::string md = "# Heating a bonded specimen from its walls\n\n" + specimen_description(setup, particles) + "\n\n";
@@ -141,7 +141,7 @@ int run_heat(RunContext& ctx) {
     s.broken_shear += stages.back().broken_shear;
     stages.push_back(s);
   }
-  run.write_timing(e, lab.elapsed(), e.step_index());
+  run.write_timing(e, e.step_index());
   std::string md = heating_markdown(setup, bonded.particles, e, hs, stages);
   if (!k_md.empty()) md += "\n" + k_md;
   run.write_text("heating.md", md);

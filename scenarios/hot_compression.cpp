@@ -130,7 +130,7 @@ int run_hot_compression(RunContext& ctx) {
     res.push_back(lab.run(setup.micro, curves, cracks, static_cast<int>(k) * per_t, cond));
     heat.push_back(h);
   }
-  run.write_timing(lab.engine(), lab.elapsed(), lab.engine().step_index());
+  run.write_timing(lab.engine(), lab.engine().step_index());
   std::string conf;
   for (double c : setup.confinements) conf += fmt::format("{}{:.3g}", conf.empty() ? "" : ", ", c / 1e6);
   std::string md = fmt::format("# UCS and triaxial tests on heated specimens ({})\n\n",

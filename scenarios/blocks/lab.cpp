@@ -84,12 +84,11 @@ LabOutcome Lab::bond(const MicroParams& m) {
   // PFC where each material is made with its own stiffness.
   const double f = m.emod / genesis_->packed_for_emod();
   if (f > setup_.regenesis_factor || f < 1.0 / setup_.regenesis_factor) genesis_->remake(m.emod);
-  LinearContactParams& law = e.settings().contact;
+  LinearContactParams law = e.settings().contact;
   law.emod = m.emod;
   law.kratio = m.kratio;
   law.fric = m.fric;
-  e.settings().bond_law.mcf = m.bond.effective_mcf();
-  e.settings().bond_law.tan_phi = m.bond.tan_phi();
+  e.set_contact_law(law);  // the bond law comes with the bonds (install_bonds)
   genesis_->restore();
   LabOutcome out;
   out.locked_in_stress = genesis_->locked_in_stress(m.emod);

@@ -24,8 +24,8 @@ void ScenarioRun::write_json(std::string_view file, const Json& j) const {
   if (root()) write_text_atomic(out() / file, j.dump(2) + "\n");
 }
 
-void ScenarioRun::write_timing(const Engine& e, double seconds, long steps) const {
-  const std::string table = timing_report(e, seconds, steps);
+void ScenarioRun::write_timing(const Engine& e, long steps) const {
+  const std::string table = timing_report(e, steps);
   if (!root()) return;
   log::info("{}", table);
   write_text_atomic(out() / "timing.txt", table);

@@ -31,9 +31,9 @@ class ScenarioRun {
   void write_text(std::string_view file, const std::string& text) const;
   // Rank 0: `j` (2-space indented) into out/file, atomically.
   void write_json(std::string_view file, const Json& j) const;
-  // Collective: the timing table of `e` over `seconds` and `steps`, logged and written to
-  // timing.txt.
-  void write_timing(const Engine& e, double seconds, long steps) const;
+  // Collective: the timing table of `e` (parallel/timing_report.hpp) for `steps`, logged
+  // and written to timing.txt.
+  void write_timing(const Engine& e, long steps) const;
   // Rank 0: runs the plot script share/rockdem/plots/<script> on the output folder and
   // logs the picture it made, or why there is none (results never depend on a plot).
   void plot(std::string_view script, std::string_view picture) const;

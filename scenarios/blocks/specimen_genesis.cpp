@@ -7,7 +7,7 @@ namespace rockdem {
 SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& box, const GenesisSetup& g,
                                  double material_emod)
     : ctx_(ctx), e_(e), box_(box), g_(g) {
-  e_.settings().domain = box_.bounding_box(2.0 * g_.spec.radius_max);
+  e_.set_domain(box_.bounding_box(2.0 * g_.spec.radius_max));
   scale0_ = box_.generate(e_, g_.spec, g_.pack.porosity, ctx_.seed);
   e_.initialize();
   lattice_ = SpecimenState::save(e_);
@@ -23,10 +23,13 @@ void SpecimenGenesis::run(double material_emod) {
   // Every genesis starts from the settings of the first one (bonding may have widened the
   // skin and changed the stiffness ratio), so it is the genesis a fresh run makes for this
   // modulus; the settings go back first, so the lattice is restored with the genesis skin.
-  e_.settings() = genesis_settings_;
+  // (The bond law that bonding set matters only to bonds, and the lattice has none.)
+  LinearContactParams law = genesis_settings_.contact;
+  law.emod = g_.pack_emod;
+  e_.set_contact_law(law);
+  e_.set_skin(genesis_settings_.skin);
   if (count_ > 0) lattice_.load(e_);
   ++count_;
-  e_.settings().contact.emod = g_.pack_emod;
   PackSettings ps = g_.pack;
   ps.stress = g_.pack.stress * g_.pack_emod / material_emod;
   log::info("genesis: E_g = {:.4g} GPa, servo stress {:.4g} kPa = the geometry of E* = {:.4g} GPa at {:.4g} kPa",
