@@ -76,3 +76,10 @@ add_test(NAME ucs_ranks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_ranks.sh $<TARGET_FILE:rockdem> ${MPIEXEC_EXECUTABLE}
                  ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ROCKDEM_MPIEXEC_FLAGS})
 set_tests_properties(ucs_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
+
+# The C++ sources follow .clang-format (tools/format.sh --check, clang-format 14; tools/test.sh
+# installs it). Off until the sources have been formatted once with tools/format.sh.
+option(ROCKDEM_FORMAT_CHECK "Test that the C++ sources follow .clang-format" OFF)
+if(ROCKDEM_FORMAT_CHECK)
+  add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
+endif()
