@@ -80,6 +80,44 @@ target_link_libraries(rockdem PRIVATE rockdem_scenarios CLI11::CLI11 rockdem_war
 add_dependencies(rockdem_io rockdem_version)
 add_dependencies(rockdem rockdem_version)
 
+# ---- Run-time files: plot scripts and reference data ------------------------------------------
+# rockdem finds them relative to its own executable: <exe dir>/share/rockdem/ in the build tree
+# (build/rockdem), <exe dir>/../share/rockdem/ when installed (bin/rockdem). Both layouts are fixed
+# paths, not GNUInstallDirs variables, because the program computes them.
+set(ROCKDEM_SHARE_SUBDIR share/rockdem)
+file(GLOB ROCKDEM_PLOT_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_*.py)
+# data/*.toml: tables of the published study, read at run time (the folder may be empty or absent).
+file(GLOB ROCKDEM_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/*.toml)
+
+# Copies files into build/share/rockdem/<kind>/ at build time; appends the copies to `outputs`.
+function(rockdem_copy_to_build_share kind outputs)
+  set(dest_dir ${CMAKE_BINARY_DIR}/${ROCKDEM_SHARE_SUBDIR}/${kind})
+  file(MAKE_DIRECTORY ${dest_dir})
+  set(copies ${${outputs}})
+  foreach(src IN LISTS ARGN)
+    get_filename_component(name ${src} NAME)
+    add_custom_command(OUTPUT ${dest_dir}/${name} COMMAND ${CMAKE_COMMAND} -E copy ${src} ${dest_dir}/${name}
+                       DEPENDS ${src} VERBATIM)
+    list(APPEND copies ${dest_dir}/${name})
+  endforeach()
+  set(${outputs} ${copies} PARENT_SCOPE)
+endfunction()
+set(ROCKDEM_RUNTIME_COPIES "")
+rockdem_copy_to_build_share(plots ROCKDEM_RUNTIME_COPIES ${ROCKDEM_PLOT_SCRIPTS})
+rockdem_copy_to_build_share(data ROCKDEM_RUNTIME_COPIES ${ROCKDEM_DATA_FILES})
+add_custom_target(rockdem_runtime_files DEPENDS ${ROCKDEM_RUNTIME_COPIES}
+                  COMMENT "plot scripts and data beside build/rockdem")
+add_dependencies(rockdem rockdem_runtime_files)
+
+# ---- Install: bin/rockdem, share/rockdem/{plots,data,examples} ---------------------------------
+install(TARGETS rockdem RUNTIME DESTINATION bin)
+install(PROGRAMS ${ROCKDEM_PLOT_SCRIPTS} DESTINATION ${ROCKDEM_SHARE_SUBDIR}/plots)
+if(ROCKDEM_DATA_FILES)
+  install(FILES ${ROCKDEM_DATA_FILES} DESTINATION ${ROCKDEM_SHARE_SUBDIR}/data)
+endif()
+install(DIRECTORY examples/ DESTINATION ${ROCKDEM_SHARE_SUBDIR}/examples FILES_MATCHING PATTERN "*.toml")
+# ------------------------------------------------------------------------------------------------
+
 if(ROCKDEM_TESTS)
   enable_testing()
   add_subdirectory(tests)
