@@ -21,20 +21,20 @@ namespace rockdem {
 enum class ThetaMode { kBondedFraction, kRadiusMultiplier, kMomentFactor };
 
 struct BondParams {
-  double emod = 1.2e9;       // bond effective modulus E_b* [Pa]
-  double kratio = 1.0;       // kn_b / ks_b
-  double rmul = 1.0;         // lambda (radius multiplier)
-  double mcf = 1.0;          // beta (moment contribution factor)
-  double ten = 8.32e6;       // mean tensile strength [Pa]
-  double coh = 16.64e6;      // mean cohesion [Pa]
-  double fa_deg = 75.0;      // bond friction angle [deg]
-  double rsd = 0.42;         // strength std / mean
-  bool correlated = false;   // same normal draw for tensile strength and cohesion
+  double emod = 1.2e9;           // bond effective modulus E_b* [Pa]
+  double kratio = 1.0;           // kn_b / ks_b
+  double rmul = 1.0;             // lambda (radius multiplier)
+  double mcf = 1.0;              // beta (moment contribution factor)
+  double ten = 8.32e6;           // mean tensile strength [Pa]
+  double coh = 16.64e6;          // mean cohesion [Pa]
+  double fa_deg = 75.0;          // bond friction angle [deg]
+  double rsd = 0.42;             // strength std / mean
+  bool correlated = false;       // same normal draw for tensile strength and cohesion
   double strength_floor = 1e-3;  // resample draws below floor * mean
-  double theta = 0.7;        // theta_b, read according to `mode`
+  double theta = 0.7;            // theta_b, read according to `mode`
   ThetaMode mode = ThetaMode::kBondedFraction;
-  double gap = 0.0;          // install bonds on pairs with gap <= this [m] ...
-  double gap_ratio = 0.0;    // ... or, when > 0, with gap <= gap_ratio (R1 + R2) instead
+  double gap = 0.0;        // install bonds on pairs with gap <= this [m] ...
+  double gap_ratio = 0.0;  // ... or, when > 0, with gap <= gap_ratio (R1 + R2) instead
   std::uint64_t seed = 1;
 
   double tan_phi() const { return std::tan(fa_deg * 3.14159265358979323846 / 180.0); }

@@ -134,8 +134,8 @@ void compute_wall_forces(ParticleStore& p, WallPairList& wl, std::span<const Wal
       wall_law.fric = walls[w].fric;
       // Walls do not spin in this model (no wall angular velocity yet): half the ball's spin.
       const double twist = 0.5 * p.w[i].dot(g.normal) * dt;
-      const Vec3 fc = linear_contact_force(wall_law, wl.kn[k], wl.ks[k], g.overlap, g.normal, vrel,
-                                           dt, p.m[i], twist, s);
+      const Vec3 fc = linear_contact_force(wall_law, wl.kn[k], wl.ks[k], g.overlap, g.normal, vrel, dt, p.m[i], twist,
+                                           s);
       // fc acts on the wall (body 2); the ball feels -fc.
       p.f[i] -= fc;
       p.t[i] -= arm.cross(fc);

@@ -23,8 +23,8 @@ struct WallLoad {
 
 // Rank-local statistics of one force evaluation.
 struct ContactTally {
-  long touching = 0;         // ball-ball pairs with overlap > 0
-  long bonds = 0;            // intact parallel bonds after this step
+  long touching = 0;  // ball-ball pairs with overlap > 0
+  long bonds = 0;     // intact parallel bonds after this step
 };
 
 // The material-wide part of the bond law (per-bond radius, stiffness, strengths live in
@@ -41,9 +41,9 @@ struct BondBreak {
   Vec3 point = Vec3::Zero();  // contact point
   Vec3 normal = Vec3::Zero();
   BondStatus mode = BondStatus::kTension;
-  double fn = 0.0;            // bond normal force at break, compression positive [N]
-  double fs = 0.0;            // |bond shear force| at break [N]
-  double radius = 0.0;        // bond radius [m]
+  double fn = 0.0;      // bond normal force at break, compression positive [N]
+  double fs = 0.0;      // |bond shear force| at break [N]
+  double radius = 0.0;  // bond radius [m]
 };
 
 // Sum of |F_c| over force-carrying ball-ball contacts (touching, or bonded), linear and

@@ -59,8 +59,8 @@ inline void rotate_about_normal(Vec3& v, const Vec3& n, double angle) {
 // `twist` = 0.5 (w1 + w2) . n dt, the frame rotation about the normal over the step.
 // Always inlined: it is the body of the hottest loop (GCC otherwise emits a call per contact).
 [[gnu::always_inline]] inline Vec3 linear_contact_force(const LinearContactParams& p, double kn, double ks,
-                                 double overlap, const Vec3& n, const Vec3& vrel, double dt,
-                                 double m_eff, double twist, ContactState& s) {
+                                                        double overlap, const Vec3& n, const Vec3& vrel, double dt,
+                                                        double m_eff, double twist, ContactState& s) {
   const double fn = kn * overlap;  // absolute mode, overlap > 0 here
   const double vn = vrel.dot(n);
   const Vec3 vt = vrel - vn * n;

@@ -34,8 +34,7 @@ struct CellGrid {
   long index(long cx, long cy, long cz) const { return (cz * dims[1] + cy) * dims[0] + cx; }
   std::array<long, 3> coords(const Vec3& x) const {
     std::array<long, 3> c;
-    for (int d = 0; d < 3; ++d)
-      c[d] = std::clamp(static_cast<long>((x[d] - lo[d]) / h), 0L, dims[d] - 1);
+    for (int d = 0; d < 3; ++d) c[d] = std::clamp(static_cast<long>((x[d] - lo[d]) / h), 0L, dims[d] - 1);
     return c;
   }
 
@@ -123,7 +122,8 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
     if (hist.bond_offset.size() == n_owned + 1) {
       for (std::uint32_t b = hist.bond_offset[i]; b < hist.bond_offset[i + 1]; ++b) {
         const GlobalId partner = hist.bonds[b].partner;
-        const bool listed = std::any_of(found.begin(), found.end(), [&](std::uint32_t jj) { return p.gid[jj] == partner; });
+        const bool listed = std::any_of(found.begin(), found.end(),
+                                        [&](std::uint32_t jj) { return p.gid[jj] == partner; });
         if (listed) continue;
         if (by_gid.empty())
           for (std::size_t q = 0; q < p.size(); ++q) by_gid.emplace(p.gid[q], static_cast<std::uint32_t>(q));
@@ -156,9 +156,8 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
   return st;
 }
 
-void build_wall_list(const ParticleStore& p, double skin, std::span<const Wall> walls,
-                     const LinearContactParams& law, const ContactHistory& hist,
-                     WallPairList& out) {
+void build_wall_list(const ParticleStore& p, double skin, std::span<const Wall> walls, const LinearContactParams& law,
+                     const ContactHistory& hist, WallPairList& out) {
   out.offset.assign(p.n_owned + 1, 0);
   out.wall.clear();
   out.kn.clear();
@@ -180,8 +179,7 @@ void build_wall_list(const ParticleStore& p, double skin, std::span<const Wall> 
   out.offset[p.n_owned] = static_cast<std::uint32_t>(out.wall.size());
 }
 
-void extract_history(const ParticleStore& p, const PairList& pairs, const WallPairList& wpairs,
-                     ContactHistory& hist) {
+void extract_history(const ParticleStore& p, const PairList& pairs, const WallPairList& wpairs, ContactHistory& hist) {
   hist.clear(p.n_owned);
   const bool have_pairs = pairs.offset.size() == p.n_owned + 1;
   const bool have_walls = wpairs.offset.size() == p.n_owned + 1;
@@ -207,8 +205,7 @@ void extract_history(const ParticleStore& p, const PairList& pairs, const WallPa
     hist.bond_offset[i + 1] = static_cast<std::uint32_t>(hist.bonds.size());
     if (have_walls)
       for (std::uint32_t k = wpairs.offset[i]; k < wpairs.offset[i + 1]; ++k)
-        if (wpairs.state[k].active())
-          hist.entries.push_back({wall_partner_id(wpairs.wall[k]), wpairs.state[k]});
+        if (wpairs.state[k].active()) hist.entries.push_back({wall_partner_id(wpairs.wall[k]), wpairs.state[k]});
     hist.offset[i + 1] = static_cast<std::uint32_t>(hist.entries.size());
   }
 }

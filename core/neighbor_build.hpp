@@ -22,13 +22,11 @@ NeighborStats build_pair_list(const ParticleStore& p, double skin, const LinearC
                               const ContactHistory& hist, PairList& out);
 
 // Build the ball-wall list for owned particles.
-void build_wall_list(const ParticleStore& p, double skin, std::span<const Wall> walls,
-                     const LinearContactParams& law, const ContactHistory& hist,
-                     WallPairList& out);
+void build_wall_list(const ParticleStore& p, double skin, std::span<const Wall> walls, const LinearContactParams& law,
+                     const ContactHistory& hist, WallPairList& out);
 
 // Extract the active history of both lists into per-particle CSR form.
-void extract_history(const ParticleStore& p, const PairList& pairs, const WallPairList& wpairs,
-                     ContactHistory& hist);
+void extract_history(const ParticleStore& p, const PairList& pairs, const WallPairList& wpairs, ContactHistory& hist);
 
 // Brute-force reference used by the tests: all (i, j) with i owned, gid_i < gid_j and
 // distance < r_i + r_j + skin.

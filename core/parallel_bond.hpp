@@ -87,8 +87,8 @@ inline BondStatus bond_check(const BondState& b, double beta, double tan_phi, do
 // (carries the stored vectors round with the contact frame). `stiffness` and `strength`
 // scale kn_b, ks_b and sigma_c, c (temperature-dependent laws; 1 = as installed).
 // Returns the new status.
-inline BondStatus update_bond(BondState& b, const Vec3& n, const Vec3& dd, const Vec3& dth, double twist,
-                              double beta, double tan_phi, double stiffness = 1.0, double strength = 1.0) {
+inline BondStatus update_bond(BondState& b, const Vec3& n, const Vec3& dd, const Vec3& dth, double twist, double beta,
+                              double tan_phi, double stiffness = 1.0, double strength = 1.0) {
   const double R2 = b.radius * b.radius;
   const double A = std::numbers::pi * R2, I = 0.25 * A * R2, J = 2.0 * I;
   // Follow the contact frame: keep the stored vectors in the current plane. The normal turns

@@ -50,21 +50,21 @@ struct FieldInfo {
 struct ParticleStore {
   // --- persistent state (travels with the particle) ---
   std::vector<GlobalId> gid;
-  std::vector<Vec3> x;      // centre [m]
-  std::vector<Vec3> v;      // velocity [m/s] (half-step, leapfrog)
-  std::vector<Vec3> w;      // angular velocity [rad/s]
-  std::vector<double> r;    // radius [m]
-  std::vector<double> m;    // mass [kg]
-  std::vector<double> inertia;  // moment of inertia [kg m^2]
-  std::vector<double> temp;     // temperature [K]
-  std::vector<double> temp_ref; // temperature the radius and bond forces correspond to [K]
-                                // (thermal strains apply T - temp_ref; core/thermal.hpp)
+  std::vector<Vec3> x;           // centre [m]
+  std::vector<Vec3> v;           // velocity [m/s] (half-step, leapfrog)
+  std::vector<Vec3> w;           // angular velocity [rad/s]
+  std::vector<double> r;         // radius [m]
+  std::vector<double> m;         // mass [kg]
+  std::vector<double> inertia;   // moment of inertia [kg m^2]
+  std::vector<double> temp;      // temperature [K]
+  std::vector<double> temp_ref;  // temperature the radius and bond forces correspond to [K]
+                                 // (thermal strains apply T - temp_ref; core/thermal.hpp)
   std::vector<std::uint32_t> flags;
-  std::vector<Vec3> x_build;    // position at last neighbour build (skin check)
+  std::vector<Vec3> x_build;  // position at last neighbour build (skin check)
   // --- per-step accumulators (reduced from ghosts) ---
-  std::vector<Vec3> f;      // force [N]
-  std::vector<Vec3> t;      // torque [N m]
-  std::vector<double> heat; // heat flowing in [W] (thermal steps; scratch otherwise)
+  std::vector<Vec3> f;       // force [N]
+  std::vector<Vec3> t;       // torque [N m]
+  std::vector<double> heat;  // heat flowing in [W] (thermal steps; scratch otherwise)
 
   std::size_t n_owned = 0;
 

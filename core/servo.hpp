@@ -10,9 +10,9 @@
 namespace rockdem {
 
 struct ServoParams {
-  double target = 0.0;   // target stress, compression positive [Pa]
-  double alpha = 0.5;    // relaxation factor
-  double v_max = 0.1;    // speed limit [m/s]
+  double target = 0.0;  // target stress, compression positive [Pa]
+  double alpha = 0.5;   // relaxation factor
+  double v_max = 0.1;   // speed limit [m/s]
 };
 
 inline double servo_velocity(const ServoParams& sp, double sigma, double area, double k_sum, double dt) {

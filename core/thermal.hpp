@@ -34,13 +34,13 @@ namespace rockdem {
 
 struct ThermalParams {
   // Defaults: Pan et al. (2024), Appl. Sci. 14, 2258, Table 5.
-  double resistance = 1.367e6;   // eta, pipe resistance per unit length [K/(W m)]
-  double wall_resistance = 0.0;  // eta of ball-wall pipes [K/(W m)]; 0: same as `resistance`
-  double specific_heat = 1015.0; // c_v [J/(kg K)]
-  double expansion = 5.6e-6;     // ball linear expansion coefficient alpha [1/K]
+  double resistance = 1.367e6;     // eta, pipe resistance per unit length [K/(W m)]
+  double wall_resistance = 0.0;    // eta of ball-wall pipes [K/(W m)]; 0: same as `resistance`
+  double specific_heat = 1015.0;   // c_v [J/(kg K)]
+  double expansion = 5.6e-6;       // ball linear expansion coefficient alpha [1/K]
   double bond_expansion = 5.6e-6;  // bond expansion coefficient alpha_b [1/K]
-  double dt = 0.0;               // fixed thermal timestep [s]; 0 = automatic
-  double dt_safety = 0.8;        // multiplies the critical thermal timestep
+  double dt = 0.0;                 // fixed thermal timestep [s]; 0 = automatic
+  double dt_safety = 0.8;          // multiplies the critical thermal timestep
   // Conduction inside Engine::step: 0 = never (thermal steps only through
   // Engine::thermal_step); N >= 1 = every N-th mechanical step with dt_th = N dt.
   long couple_every = 0;
@@ -61,8 +61,7 @@ inline bool pipe_active(double dist2, double rsum, bool bonded) { return bonded 
 // Adds the pipe powers into p.heat (owned and ghost ends) [W] and, per wall, the power
 // flowing from the wall into this rank's particles into `wall_heat` (resized to walls.size()).
 ThermalTally accumulate_pipe_heat(ParticleStore& p, const PairList& pl, const WallPairList& wl,
-                                  std::span<const Wall> walls, const ThermalParams& tp,
-                                  std::vector<double>& wall_heat);
+                                  std::span<const Wall> walls, const ThermalParams& tp, std::vector<double>& wall_heat);
 
 // Only the ball-wall part of accumulate_pipe_heat (the ball-ball part fused into the contact
 // loop: compute_pair_forces with pipe_inv_eta). Returns the active wall pipes.

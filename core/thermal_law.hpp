@@ -34,8 +34,8 @@ struct ThermalFactors {
 
 struct ThermalLawParam {
   std::string name;
-  double value;      // default
-  std::string doc;   // meaning and unit
+  double value;     // default
+  std::string doc;  // meaning and unit
 };
 
 using ThermalLawEval = ThermalFactors (*)(const double* params, double temperature);

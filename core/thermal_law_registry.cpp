@@ -59,7 +59,8 @@ ThermalLaw make_thermal_law(const std::string& name, const std::map<std::string,
     if (!(f.bond_stiffness > 0.0 && f.bond_stiffness <= 1.0) || !(f.bond_strength >= 0.0) || !(f.friction >= 0.0))
       throw std::invalid_argument(fmt::format(
           "thermal law '{}' gives factors outside their ranges at {} K (bond stiffness {} must be in (0, 1], "
-          "bond strength {} and friction {} >= 0)", name, t, f.bond_stiffness, f.bond_strength, f.friction));
+          "bond strength {} and friction {} >= 0)",
+          name, t, f.bond_stiffness, f.bond_strength, f.friction));
   }
   return law;
 }

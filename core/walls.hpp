@@ -48,9 +48,9 @@ struct Wall {
   double fric = 0.0;  // ball-wall friction
   // Reaction: the total force the particles exert on the wall [N], summed over ranks.
   Vec3 force = Vec3::Zero();
-  double normal_force = 0.0;  // sum of contact normal forces pressing on the wall [N]
-  long contacts = 0;          // ball-wall contacts with overlap > 0, summed over ranks
-  double stiffness_sum = 0.0; // sum of kn over those contacts (servo gain)
+  double normal_force = 0.0;          // sum of contact normal forces pressing on the wall [N]
+  long contacts = 0;                  // ball-wall contacts with overlap > 0, summed over ranks
+  double stiffness_sum = 0.0;         // sum of kn over those contacts (servo gain)
   std::optional<double> temperature;  // fixed wall temperature (heat source) [K], if any
   double heat_flow = 0.0;             // power from the wall into the particles [W], summed
                                       // over ranks at the last conduction pass

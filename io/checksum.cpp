@@ -30,8 +30,7 @@ std::uint32_t crc32_across_ranks(const Comm& comm, std::uint32_t local_crc, std:
   std::vector<std::uint64_t> all(2 * static_cast<std::size_t>(comm.size));
   MPI_Allgather(mine, 2, MPI_UINT64_T, all.data(), 2, MPI_UINT64_T, comm.comm);
   std::uint32_t crc = 0;
-  for (int r = 0; r < comm.size; ++r)
-    crc = crc32_join(crc, static_cast<std::uint32_t>(all[2 * r]), all[2 * r + 1]);
+  for (int r = 0; r < comm.size; ++r) crc = crc32_join(crc, static_cast<std::uint32_t>(all[2 * r]), all[2 * r + 1]);
   return crc;
 }
 

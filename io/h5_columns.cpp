@@ -34,9 +34,9 @@ void ColumnWriter::write(const std::string& name, std::pair<hid_t, hid_t> types,
   };
   Handle fspace = space(global);
   const hid_t dcpl = dcpl_.valid() ? hid_t(dcpl_) : H5P_DEFAULT;
-  Handle dset(
-      check(H5Dcreate2(file_, name.c_str(), types.second, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), context_, what),
-      H5Dclose);
+  Handle dset(check(H5Dcreate2(file_, name.c_str(), types.second, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), context_,
+                    what),
+              H5Dclose);
   // An empty global array has no storage to write into (parallel HDF5 then fails with an
   // address overflow); every rank sees the same total, so all skip together.
   if (b.total > 0) {

@@ -69,13 +69,20 @@ class QuietErrors {
 // Memory and (explicitly little-endian) file types for each element type we store.
 template <class T>
 std::pair<hid_t, hid_t> types() {
-  if constexpr (std::is_same_v<T, double>) return {H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
-  else if constexpr (std::is_same_v<T, std::int64_t>) return {H5T_NATIVE_INT64, H5T_STD_I64LE};
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return {H5T_NATIVE_UINT64, H5T_STD_U64LE};
-  else if constexpr (std::is_same_v<T, std::int32_t>) return {H5T_NATIVE_INT32, H5T_STD_I32LE};
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return {H5T_NATIVE_UINT32, H5T_STD_U32LE};
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return {H5T_NATIVE_UINT8, H5T_STD_U8LE};
-  else static_assert(!sizeof(T), "no HDF5 type for this element type");
+  if constexpr (std::is_same_v<T, double>)
+    return {H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE};
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return {H5T_NATIVE_INT64, H5T_STD_I64LE};
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return {H5T_NATIVE_UINT64, H5T_STD_U64LE};
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return {H5T_NATIVE_INT32, H5T_STD_I32LE};
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return {H5T_NATIVE_UINT32, H5T_STD_U32LE};
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return {H5T_NATIVE_UINT8, H5T_STD_U8LE};
+  else
+    static_assert(!sizeof(T), "no HDF5 type for this element type");
 }
 
 // Throws std::runtime_error "<context>: <what> failed: <innermost HDF5 error>"; `context`

@@ -76,12 +76,17 @@ void write_lammps_data(const Comm& comm, const ParticleStore& p, const std::stri
   if (!comm.root()) return;
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  std::fputs(fmt::format("rockdem packing ({} spheres)\n\n{} atoms\n1 atom types\n\n", rows.size(), rows.size()).c_str(), f);
+  std::fputs(
+      fmt::format("rockdem packing ({} spheres)\n\n{} atoms\n1 atom types\n\n", rows.size(), rows.size()).c_str(), f);
   const char* ax[3] = {"x", "y", "z"};
-  for (int d = 0; d < 3; ++d) std::fputs(fmt::format("{:.17g} {:.17g} {}lo {}hi\n", lo[d], hi[d], ax[d], ax[d]).c_str(), f);
+  for (int d = 0; d < 3; ++d)
+    std::fputs(fmt::format("{:.17g} {:.17g} {}lo {}hi\n", lo[d], hi[d], ax[d], ax[d]).c_str(), f);
   std::fputs("\nAtoms # sphere\n\n", f);
   for (const auto& r : rows)
-    std::fputs(fmt::format("{:.0f} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", r[0] + 1, 2 * r[4], density, r[1], r[2], r[3]).c_str(), f);
+    std::fputs(fmt::format("{:.0f} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", r[0] + 1, 2 * r[4], density, r[1],
+                           r[2], r[3])
+                   .c_str(),
+               f);
   std::fclose(f);
 }
 

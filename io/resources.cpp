@@ -23,7 +23,7 @@ std::vector<fs::path> resource_dirs(std::string_view kind) {
   if (const char* env = std::getenv("ROCKDEM_SHARE"); env && *env) dirs.push_back(fs::path(env) / kind);
   const fs::path exe = executable_dir();
   if (!exe.empty()) {
-    dirs.push_back(exe / "share" / "rockdem" / kind);          // build tree: build/rockdem
+    dirs.push_back(exe / "share" / "rockdem" / kind);                // build tree: build/rockdem
     dirs.push_back(exe.parent_path() / "share" / "rockdem" / kind);  // installed: PREFIX/bin/rockdem
   }
   return dirs;
@@ -40,8 +40,10 @@ fs::path require_resource(std::string_view kind, std::string_view name) {
   if (auto p = find_resource(kind, name)) return *p;
   std::string where;
   for (const fs::path& d : resource_dirs(kind)) where += fmt::format("\n  {}", (d / name).string());
-  throw std::runtime_error(fmt::format("cannot find {} file '{}'; looked in:{}\n(set ROCKDEM_SHARE to the "
-                                       "share/rockdem folder of a build or an installation)", kind, name, where));
+  throw std::runtime_error(
+      fmt::format("cannot find {} file '{}'; looked in:{}\n(set ROCKDEM_SHARE to the "
+                  "share/rockdem folder of a build or an installation)",
+                  kind, name, where));
 }
 
 }  // namespace rockdem

@@ -39,20 +39,22 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
   std::filesystem::rename(tmp, path);
 }
 
-
-void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Config& cfg,
-                    const std::string& scenario, std::uint64_t seed, const std::string& command_line) {
+void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Config& cfg, const std::string& scenario,
+                    std::uint64_t seed, const std::string& command_line) {
   if (!comm.root()) return;
-  write_text_atomic(dir / "resolved.toml",
-                    fmt::format("# rockdem {} ({}) resolved configuration of {}\n{}\n", kVersion, kGitRevision,
-                                cfg.source(), cfg.resolved_toml()));
+  write_text_atomic(dir / "resolved.toml", fmt::format("# rockdem {} ({}) resolved configuration of {}\n{}\n", kVersion,
+                                                       kGitRevision, cfg.source(), cfg.resolved_toml()));
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[64];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  const nlohmann::ordered_json info{{"code", "rockdem"},       {"version", kVersion},
-                                    {"git", kGitRevision},      {"scenario", scenario},
-                                    {"config_source", cfg.source()}, {"seed", seed},
-                                    {"ranks", comm.size},       {"started", stamp},
+  const nlohmann::ordered_json info{{"code", "rockdem"},
+                                    {"version", kVersion},
+                                    {"git", kGitRevision},
+                                    {"scenario", scenario},
+                                    {"config_source", cfg.source()},
+                                    {"seed", seed},
+                                    {"ranks", comm.size},
+                                    {"started", stamp},
                                     {"command", command_line}};
   write_text_atomic(dir / "run.json", info.dump(2) + "\n");
 }

@@ -13,8 +13,8 @@ class Config;
 
 // Create `dir` (rank 0) and wait for it on all ranks.
 void make_output_dir(const Comm& comm, const std::filesystem::path& dir);
-void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Config& cfg,
-                    const std::string& scenario, std::uint64_t seed, const std::string& command_line);
+void write_run_info(const Comm& comm, const std::filesystem::path& dir, const Config& cfg, const std::string& scenario,
+                    std::uint64_t seed, const std::string& command_line);
 // Write `text` to dir/name atomically (temporary file + rename), rank 0 only.
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);
 

@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 
 // Fields written to every snapshot, looked up by name in field_table() so the snapshot
 // follows the table's members and types. /rank is not a particle field: it is appended.
-constexpr std::array<std::string_view, 6> kSnapshotFields{
-    "position", "velocity", "angular_velocity", "radius", "temperature", "gid"};
+constexpr std::array<std::string_view, 6> kSnapshotFields{"position", "velocity",    "angular_velocity",
+                                                          "radius",   "temperature", "gid"};
 
 using h5::Handle;
 
@@ -130,8 +130,7 @@ std::string xdmf_grid(const SnapshotSeries::Entry& e) {
 
 std::string xdmf_text(std::string_view base, const std::vector<SnapshotSeries::Entry>& entries) {
   std::string text = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  text += fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-                      xml_escape(base));
+  text += fmt::format("    <Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", xml_escape(base));
   for (const SnapshotSeries::Entry& e : entries) text += xdmf_grid(e);
   text += "    </Grid>\n  </Domain>\n</Xdmf>\n";
   return text;

@@ -24,8 +24,8 @@ std::vector<double> alltoallv(const Comm& c, const std::vector<std::vector<doubl
   std::vector<double> sbuf(static_cast<std::size_t>(sdispl.back() + scount.back()));
   for (int r = 0; r < c.size; ++r) std::copy(send[r].begin(), send[r].end(), sbuf.begin() + sdispl[r]);
   std::vector<double> rbuf(static_cast<std::size_t>(rdispl.back() + rcount.back()));
-  MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPI_DOUBLE, rbuf.data(), rcount.data(),
-                rdispl.data(), MPI_DOUBLE, c.comm);
+  MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPI_DOUBLE, rbuf.data(), rcount.data(), rdispl.data(),
+                MPI_DOUBLE, c.comm);
   if (recv_counts) *recv_counts = rcount;
   return rbuf;
 }

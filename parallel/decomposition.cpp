@@ -88,9 +88,8 @@ void Decomposition::partition(const std::vector<double>& weights, const Comm& co
       if (n <= nparts) {
         for (idx_t c = 0; c < n; ++c) part[c] = c % nparts;
       } else {
-        const int rc = METIS_PartGraphKway(&n, &ncon, xadj.data(), adj.data(), vwgt.data(), nullptr,
-                                           nullptr, &nparts, nullptr, nullptr, options, &objval,
-                                           part.data());
+        const int rc = METIS_PartGraphKway(&n, &ncon, xadj.data(), adj.data(), vwgt.data(), nullptr, nullptr, &nparts,
+                                           nullptr, nullptr, options, &objval, part.data());
         if (rc != METIS_OK) throw std::runtime_error(fmt::format("METIS_PartGraphKway failed ({})", rc));
       }
       for (idx_t c = 0; c < n; ++c) owner_[c] = static_cast<int>(part[c]);

@@ -39,8 +39,7 @@ class Decomposition {
   double cell_size() const { return h_; }
   const Box& box() const { return box_; }
   // Particles per cell from rank-local positions, summed over ranks.
-  std::vector<double> count_weights(const std::vector<Vec3>& owned_x, std::size_t n,
-                                    const Comm& comm) const;
+  std::vector<double> count_weights(const std::vector<Vec3>& owned_x, std::size_t n, const Comm& comm) const;
   int parts_used() const { return parts_used_; }
   // The cell -> rank map, for checkpoints; set_owner_map restores one saved with the same
   // grid and rank count (returns false, changing nothing, if it does not fit).

@@ -134,9 +134,10 @@ void Engine::rebuild() {
     // Conduction inside the step runs at N dt: it must be below the thermal limit.
     const double crit = critical_thermal_now();
     if (static_cast<double>(s_.thermal.couple_every) * st_.dt > crit)
-      throw std::runtime_error(fmt::format("thermal.couple_every = {} gives a thermal step {:.3e} s above the "
-                                           "critical thermal timestep {:.3e} s", s_.thermal.couple_every,
-                                           static_cast<double>(s_.thermal.couple_every) * st_.dt, crit));
+      throw std::runtime_error(
+          fmt::format("thermal.couple_every = {} gives a thermal step {:.3e} s above the "
+                      "critical thermal timestep {:.3e} s",
+                      s_.thermal.couple_every, static_cast<double>(s_.thermal.couple_every) * st_.dt, crit));
   }
 }
 

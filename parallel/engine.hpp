@@ -32,14 +32,14 @@ namespace rockdem {
 
 struct EngineSettings {
   LinearContactParams contact;
-  BondLaw bond_law;               // material-wide bond law (beta, tan phi_b)
+  BondLaw bond_law;  // material-wide bond law (beta, tan phi_b)
   MotionParams motion;
-  double skin = 1.0e-4;           // neighbour-list skin [m]
-  double dt = 0.0;                // fixed timestep [s]; 0 = automatic
-  double dt_safety = 0.8;         // multiplies the critical timestep
-  double dt_max = 1.0e-5;         // cap when no contacts exist [s]
-  Box domain;                     // cell-grid extent (particles outside are clamped)
-  double radius_hint = 0.0;       // largest radius expected later (sizes the cell grid)
+  double skin = 1.0e-4;              // neighbour-list skin [m]
+  double dt = 0.0;                   // fixed timestep [s]; 0 = automatic
+  double dt_safety = 0.8;            // multiplies the critical timestep
+  double dt_max = 1.0e-5;            // cap when no contacts exist [s]
+  Box domain;                        // cell-grid extent (particles outside are clamped)
+  double radius_hint = 0.0;          // largest radius expected later (sizes the cell grid)
   double rebalance_threshold = 1.2;  // max/avg owned particles that triggers METIS
   int rebalance_every = 20;          // rebuilds between imbalance checks
   ThermalParams thermal;             // conduction and expansion (core/thermal.hpp)
@@ -49,25 +49,25 @@ struct EngineSettings {
 // Global thermal quantities; computed collectively by Engine::thermal_stats().
 struct ThermalStats {
   double t_min = 0, t_max = 0, t_mean = 0;  // particle temperatures [K]
-  double heat_content = 0;                   // sum m c_v T [J]
-  double pending = 0;                        // max |T - temp_ref| [K]: strain not yet applied
-  long pipes = 0, wall_pipes = 0;            // active pipes at the last conduction pass
+  double heat_content = 0;                  // sum m c_v T [J]
+  double pending = 0;                       // max |T - temp_ref| [K]: strain not yet applied
+  long pipes = 0, wall_pipes = 0;           // active pipes at the last conduction pass
 };
 
 // Global (all-rank) quantities; computed collectively by Engine::stats().
 struct GlobalStats {
   long particles = 0;
-  long contacts = 0;             // touching ball-ball contacts
+  long contacts = 0;  // touching ball-ball contacts
   long wall_contacts = 0;
   double contact_force_sum = 0;  // sum |F_c| over force-carrying ball-ball contacts
   double unbalanced_sum = 0;     // sum |F_i + m g| over particles
   double kinetic = 0;            // translational + rotational kinetic energy [J]
   double ball_volume = 0;        // sum of 4/3 pi r^3 [m^3]
   long ghosts = 0;
-  long bonds = 0;                // intact parallel bonds
-  long broken_tension = 0;       // bonds broken in tension since the start
-  long broken_shear = 0;         // bonds broken in shear since the start
-  long force_contacts = 0;       // ball-ball contacts carrying force (touching or bonded)
+  long bonds = 0;           // intact parallel bonds
+  long broken_tension = 0;  // bonds broken in tension since the start
+  long broken_shear = 0;    // bonds broken in shear since the start
+  long force_contacts = 0;  // ball-ball contacts carrying force (touching or bonded)
   double unbalanced_ratio() const {
     // PFC's mechanical ratio: mean unbalanced force / mean contact force.
     if (force_contacts == 0 || contact_force_sum == 0.0) return 0.0;
@@ -78,9 +78,9 @@ struct GlobalStats {
 
 struct EngineCounters {
   long rebuilds = 0;
-  long dangerous = 0;      // rebuilds where some particle had moved more than the skin
+  long dangerous = 0;  // rebuilds where some particle had moved more than the skin
   long repartitions = 0;
-  long migrated = 0;       // particles sent to another rank (this rank)
+  long migrated = 0;  // particles sent to another rank (this rank)
 };
 
 // The engine's own restorable state besides particles, contact history and walls:
@@ -89,12 +89,12 @@ struct EngineCounters {
 // restores them on rank 0, so the sums stay right on any rank count. Checkpoints do not
 // hold the thermal clock (thermal_time, thermal_steps): a restart counts it from zero.
 struct EngineState {
-  double time = 0.0;       // simulated time [s]
-  long step = 0;           // mechanical steps taken
-  double dt = 0.0;         // the timestep in use [s]
+  double time = 0.0;  // simulated time [s]
+  long step = 0;      // mechanical steps taken
+  double dt = 0.0;    // the timestep in use [s]
   EngineCounters counters;
-  long broken_tension = 0;  // bonds broken in tension (this rank)
-  long broken_shear = 0;    // bonds broken in shear (this rank)
+  long broken_tension = 0;    // bonds broken in tension (this rank)
+  long broken_shear = 0;      // bonds broken in shear (this rank)
   double thermal_time = 0.0;  // conduction time advanced [s]
   long thermal_steps = 0;     // conduction passes (thermal_step or in the step)
 };
@@ -216,10 +216,10 @@ class Engine {
   void run_hooks(HookPoint at) {
     if (!hooks_.empty(at)) hooks_.run(at, *this, timers_);
   }
-  void ensure_lists();                   // collective: rebuild if the lists are stale
+  void ensure_lists();                                 // collective: rebuild if the lists are stale
   void sum_wall_heat(std::vector<double>& wall_heat);  // walls' heat flows over ranks
-  void advance_temperatures(double dt_th);  // T += dt_th Q / (m c_v) on owners; clock
-  double critical_thermal_now();         // the lists must be valid
+  void advance_temperatures(double dt_th);             // T += dt_th Q / (m c_v) on owners; clock
+  double critical_thermal_now();                       // the lists must be valid
 
   Comm comm_;
   EngineSettings s_;

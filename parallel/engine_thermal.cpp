@@ -109,9 +109,7 @@ void Engine::apply_thermal_strains(double fraction) {
   timers_.next(Phase::kOther);
 }
 
-void Engine::reset_thermal_reference() {
-  std::copy(p_.temp.begin(), p_.temp.end(), p_.temp_ref.begin());
-}
+void Engine::reset_thermal_reference() { std::copy(p_.temp.begin(), p_.temp.end(), p_.temp_ref.begin()); }
 
 ThermalStats Engine::thermal_stats() const {
   const double inf = std::numeric_limits<double>::infinity();
@@ -136,8 +134,6 @@ ThermalStats Engine::thermal_stats() const {
   return s;
 }
 
-long Engine::count_pending(double threshold) const {
-  return comm_.sum(count_pending_at_least(p_, threshold));
-}
+long Engine::count_pending(double threshold) const { return comm_.sum(count_pending_at_least(p_, threshold)); }
 
 }  // namespace rockdem

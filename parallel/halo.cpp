@@ -67,16 +67,14 @@ void HaloPlan::build(ParticleStore& p, const Decomposition& d, double halo, cons
   for (std::size_t k = 0; k < nn; ++k) {
     rbuf_[k].resize(recv_count_[k] * width);
     req.emplace_back();
-    MPI_Irecv(rbuf_[k].data(), static_cast<int>(rbuf_[k].size()), MPI_DOUBLE, ranks_[k], 101, c.comm,
-              &req.back());
+    MPI_Irecv(rbuf_[k].data(), static_cast<int>(rbuf_[k].size()), MPI_DOUBLE, ranks_[k], 101, c.comm, &req.back());
   }
   for (std::size_t k = 0; k < nn; ++k) {
     sbuf_[k].clear();
     sbuf_[k].reserve(send_[k].size() * width);
     for (std::uint32_t i : send_[k]) pack_particle(p, i, ghost_field, sbuf_[k]);
     req.emplace_back();
-    MPI_Isend(sbuf_[k].data(), static_cast<int>(sbuf_[k].size()), MPI_DOUBLE, ranks_[k], 101, c.comm,
-              &req.back());
+    MPI_Isend(sbuf_[k].data(), static_cast<int>(sbuf_[k].size()), MPI_DOUBLE, ranks_[k], 101, c.comm, &req.back());
   }
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
   const std::size_t n_owned = p.n_owned;
@@ -100,8 +98,7 @@ void HaloPlan::exchange(const Comm& c, int tag, bool to_ghosts) {
   }
   for (std::size_t k = 0; k < nn; ++k) {
     req.emplace_back();
-    MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, ranks_[k], tag, c.comm,
-              &req.back());
+    MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, ranks_[k], tag, c.comm, &req.back());
   }
   MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
 }
@@ -129,8 +126,7 @@ void HaloPlan::reverse_if(ParticleStore& p, const Comm& c, FieldPred pred) {
   const std::size_t nn = ranks_.size();
   for (std::size_t k = 0; k < nn; ++k) {
     rbuf_[k].clear();
-    for (std::size_t g = 0; g < recv_count_[k]; ++g)
-      pack_particle(p, recv_start_[k] + g, pred, rbuf_[k]);
+    for (std::size_t g = 0; g < recv_count_[k]; ++g) pack_particle(p, recv_start_[k] + g, pred, rbuf_[k]);
     sbuf_[k].resize(send_[k].size() * width);
   }
   exchange(c, 103, false);

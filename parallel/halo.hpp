@@ -13,10 +13,10 @@
 namespace rockdem {
 
 struct HaloStats {
-  long ghosts = 0;              // ghosts held by this rank
-  long sent_per_step = 0;       // doubles sent per forward update
-  long reduced_per_step = 0;    // doubles sent back per reverse update
-  int neighbors = 0;            // ranks exchanged with
+  long ghosts = 0;            // ghosts held by this rank
+  long sent_per_step = 0;     // doubles sent per forward update
+  long reduced_per_step = 0;  // doubles sent back per reverse update
+  int neighbors = 0;          // ranks exchanged with
 };
 
 class HaloPlan {

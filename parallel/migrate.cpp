@@ -130,9 +130,8 @@ void sort_owned_by_cell(ParticleStore& p, ContactHistory& hist, const Decomposit
   std::iota(order.begin(), order.end(), 0u);
   // (cell, gid) is a canonical order: it depends on positions and ids only, not on the
   // history of the run, so a restart reproduces the same summation order.
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) {
-    return key[a] != key[b] ? key[a] < key[b] : p.gid[a] < p.gid[b];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return key[a] != key[b] ? key[a] < key[b] : p.gid[a] < p.gid[b]; });
   // One field at a time through a scratch array: the extra memory is one field, not a
   // second copy of the whole store (this sets the peak memory of a run).
   for (const FieldInfo& fi : field_table())

@@ -62,12 +62,12 @@ Targets read_targets(Config& cfg) {
   t.tol = cfg.get_double("calibrate.tolerance", t.tol, Range::positive());
   t.max_iterations = static_cast<int>(cfg.get_int("calibrate.max_iterations", t.max_iterations, {1.0, 100.0}));
   t.inner_max = static_cast<int>(cfg.get_int("calibrate.ucs_tries", t.inner_max, {1.0, 20.0}));
-  const std::string lever =
-      cfg.get_choice("calibrate.phi_lever", "bonded_fraction", {"cohesion_ratio", "bond_friction_angle", "friction", "bonded_fraction"});
-  t.lever = lever == "cohesion_ratio" ? PhiLever::kCohesionRatio
-            : lever == "friction"     ? PhiLever::kFriction
+  const std::string lever = cfg.get_choice("calibrate.phi_lever", "bonded_fraction",
+                                           {"cohesion_ratio", "bond_friction_angle", "friction", "bonded_fraction"});
+  t.lever = lever == "cohesion_ratio"    ? PhiLever::kCohesionRatio
+            : lever == "friction"        ? PhiLever::kFriction
             : lever == "bonded_fraction" ? PhiLever::kBondedFraction
-                                      : PhiLever::kBondFrictionAngle;
+                                         : PhiLever::kBondFrictionAngle;
   return t;
 }
 
@@ -151,11 +151,15 @@ int run_calibrate(RunContext& ctx) {
   const LabSetup setup = read_lab_setup(cfg, ctx.seed);
   const Targets tg = read_targets(cfg);
   if (tg.lever == PhiLever::kBondedFraction && setup.micro.bond.mode != ThetaMode::kBondedFraction)
-    throw ConfigError(fmt::format("{}: key 'calibrate.phi_lever' = \"bonded_fraction\": needs bond.theta_b_mode = "
-                                  "\"bonded_fraction\"", cfg.source()));
+    throw ConfigError(
+        fmt::format("{}: key 'calibrate.phi_lever' = \"bonded_fraction\": needs bond.theta_b_mode = "
+                    "\"bonded_fraction\"",
+                    cfg.source()));
   if (setup.confinements.size() < 2 || setup.confinements.front() != 0.0)
-    throw ConfigError(fmt::format("{}: key 'test.confinements': calibration needs 0 (UCS) first and at least one "
-                                  "confinement > 0 (friction angle)", cfg.source()));
+    throw ConfigError(
+        fmt::format("{}: key 'test.confinements': calibration needs 0 (UCS) first and at least one "
+                    "confinement > 0 (friction angle)",
+                    cfg.source()));
   const ScenarioRun run(ctx, "calibrate");
   const auto t_start = std::chrono::steady_clock::now();
   Lab lab(ctx, setup);
@@ -181,8 +185,8 @@ int run_calibrate(RunContext& ctx) {
                m.bond.ten, m.bond.coh, m.bond.fa_deg, m.fric, m.bond.theta, x.e, x.ucs, x.phi, x.nu, rel(x.e, tg.e),
                rel(x.ucs, tg.ucs), x.phi > 0 ? rel(x.phi, tg.phi) : 0.0, tg.nu > 0 ? rel(x.nu, tg.nu) : 0.0});
   };
-  int completed = 0;         // outer iterations with a phi measurement
-  int geneses_prev = 0;     // Lab::geneses() at the previous outer iteration
+  int completed = 0;           // outer iterations with a phi measurement
+  int geneses_prev = 0;        // Lab::geneses() at the previous outer iteration
   double best_packed_for = 0;  // the modulus the best iteration's packing was made for
   for (; it < tg.max_iterations; ++it) {
     // 1. E and UCS at the current lever, from UCS tests alone: on a fixed packing E is
@@ -232,9 +236,10 @@ int run_calibrate(RunContext& ctx) {
     ++completed;
     const double eE = rel(x.e, tg.e), eU = rel(x.ucs, tg.ucs), eP = rel(x.phi, tg.phi);
     const double eN = tg.nu > 0 ? rel(x.nu, tg.nu) : 0.0;
-    log::info("calibrate iteration {}: E {:.4g} GPa ({:+.1f} %), UCS {:.4g} MPa ({:+.1f} %), phi {:.2f} deg ({:+.1f} %), "
-              "nu {:.3f}, {} = {:.4g}", it, x.e / 1e9, 100 * eE, x.ucs / 1e6, 100 * eU, x.phi, 100 * eP, x.nu, ls.name,
-              lever_value(m, tg.lever));
+    log::info(
+        "calibrate iteration {}: E {:.4g} GPa ({:+.1f} %), UCS {:.4g} MPa ({:+.1f} %), phi {:.2f} deg ({:+.1f} %), "
+        "nu {:.3f}, {} = {:.4g}",
+        it, x.e / 1e9, 100 * eE, x.ucs / 1e6, 100 * eU, x.phi, 100 * eP, x.nu, ls.name, lever_value(m, tg.lever));
     const double worst = std::max({std::abs(eE), std::abs(eU), std::abs(eP), std::abs(eN)});
     if (worst < best_err) {
       best_err = worst;
@@ -266,19 +271,22 @@ int run_calibrate(RunContext& ctx) {
   run.write_timing(lab.engine(), lab.engine().step_index());
   if (ctx.comm.root()) {
     const Measured x = measure(best);
-    std::string md = fmt::format("Calibration {} after {} iteration(s) (tolerance {:.1f} %), {} particles, {} ranks, {:.0f} s.\n\n",
-                                 converged ? "converged" : "did NOT converge", completed, 100 * tg.tol,
-                                 best.particles, ctx.comm.size, seconds);
+    std::string md = fmt::format(
+        "Calibration {} after {} iteration(s) (tolerance {:.1f} %), {} particles, {} ranks, {:.0f} s.\n\n",
+        converged ? "converged" : "did NOT converge", completed, 100 * tg.tol, best.particles, ctx.comm.size, seconds);
     md += "| quantity | target | rockdem | error |\n|---|---|---|---|\n";
     md += fmt::format("| E (GPa) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.e / 1e9, x.e / 1e9, 100 * rel(x.e, tg.e));
-    md += fmt::format("| UCS (MPa) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.ucs / 1e6, x.ucs / 1e6, 100 * rel(x.ucs, tg.ucs));
-    md += fmt::format("| friction angle (deg) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.phi, x.phi, 100 * rel(x.phi, tg.phi));
-    if (tg.nu > 0) md += fmt::format("| Poisson ratio | {:.3f} | {:.3f} | {:+.1f} % |\n", tg.nu, x.nu, 100 * rel(x.nu, tg.nu));
+    md += fmt::format("| UCS (MPa) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.ucs / 1e6, x.ucs / 1e6,
+                      100 * rel(x.ucs, tg.ucs));
+    md += fmt::format("| friction angle (deg) | {:.2f} | {:.2f} | {:+.1f} % |\n", tg.phi, x.phi,
+                      100 * rel(x.phi, tg.phi));
+    if (tg.nu > 0)
+      md += fmt::format("| Poisson ratio | {:.3f} | {:.3f} | {:+.1f} % |\n", tg.nu, x.nu, 100 * rel(x.nu, tg.nu));
     md += "\nIn the layout of the study's Table 1:\n\n" + table1_markdown(best);
-    md += fmt::format("\nMicro-parameters found: E* = {:.4g} Pa, E_b* = {:.4g} Pa, kn/ks = {:.3g}, kn_b/ks_b = {:.3g}, "
-                      "sigma_c = {:.4g} Pa, c = {:.4g} Pa, phi_b = {:.3g} deg (mu = {:.3g}, theta_b = {:.3g}).\n",
-                      m.emod, m.bond.emod, m.kratio, m.bond.kratio, m.bond.ten, m.bond.coh, m.bond.fa_deg, m.fric,
-                      m.bond.theta);
+    md += fmt::format(
+        "\nMicro-parameters found: E* = {:.4g} Pa, E_b* = {:.4g} Pa, kn/ks = {:.3g}, kn_b/ks_b = {:.3g}, "
+        "sigma_c = {:.4g} Pa, c = {:.4g} Pa, phi_b = {:.3g} deg (mu = {:.3g}, theta_b = {:.3g}).\n",
+        m.emod, m.bond.emod, m.kratio, m.bond.kratio, m.bond.ten, m.bond.coh, m.bond.fa_deg, m.fric, m.bond.theta);
     run.write_text("calibration.md", md);
     log::info("\n{}", md);
     // A ready-to-run scenario with the parameters of the best iteration.
@@ -298,7 +306,7 @@ int run_calibrate(RunContext& ctx) {
     out.set(fmt::format("bond.theta_b={:.6g}", m.bond.theta));
     out.set(fmt::format("contact.fric={:.6g}", m.fric));
     run.write_text("calibrated.toml",
-                      fmt::format("# written by rockdem calibrate from {}\n{}\n", cfg.source(), out.text()));
+                   fmt::format("# written by rockdem calibrate from {}\n{}\n", cfg.source(), out.text()));
     run.write_json("summary.json", lab_summary(best, seconds, ctx.comm.size));
     run.plot("plot_compression.py", "stress_strain.png");
   }

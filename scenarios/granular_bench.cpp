@@ -66,7 +66,8 @@ long install_bench_bonds(RunContext& ctx, Engine& e, const BondParams& bp) {
   const double crit = ctx.comm.min(critical_timestep(e.particles(), e.pairs(), e.wall_pairs()));
   if (ctx.comm.root()) {
     if (e.settings().skin != skin0)
-      log::info("W2: the install gap exceeds the skin: skin raised from {:.4g} m to {:.4g} m", skin0, e.settings().skin);
+      log::info("W2: the install gap exceeds the skin: skin raised from {:.4g} m to {:.4g} m", skin0,
+                e.settings().skin);
     log::info("W2: {} bonds installed, critical timestep {:.4g} s with the bonds, dt {:.4g} s", bonds, crit, e.dt());
     if (e.dt() > crit) log::warn("W2: dt {:.4g} s exceeds the critical timestep {:.4g} s: unstable", e.dt(), crit);
   }
@@ -155,17 +156,21 @@ int run_granular_bench(RunContext& ctx) {
             {"neighbor_ranks", spread(static_cast<double>(hs.neighbors))},
             {"busy_seconds", spread(busy)}};
   const ThermalStats ts = e.thermal_stats();  // collective
-  const GlobalStats gs = e.stats();            // collective
+  const GlobalStats gs = e.stats();           // collective
   run.write_timing(e, steps);
   if (ctx.comm.root()) {
     if (paired && n_blocks[0] > 0 && n_blocks[1] > 0) {
       const double off = t_blocks[0] / n_blocks[0], on = t_blocks[1] / n_blocks[1];
-      log::info("W3 paired: mechanics alone {:.6g} s/step, with conduction {:.6g} s/step ({} + {} steps in blocks of "
-                "{}): conduction costs {:+.2f} %", off, on, n_blocks[0], n_blocks[1], block, 100.0 * (on / off - 1.0));
+      log::info(
+          "W3 paired: mechanics alone {:.6g} s/step, with conduction {:.6g} s/step ({} + {} steps in blocks of "
+          "{}): conduction costs {:+.2f} %",
+          off, on, n_blocks[0], n_blocks[1], block, 100.0 * (on / off - 1.0));
     }
     if (conduction)
-      log::info("W3 heat: {} thermal steps, T mean {:.12g} K, min {:.6g} K, max {:.6g} K, heat content {:.12g} J, "
-                "{} pipes", e.thermal_steps(), ts.t_mean, ts.t_min, ts.t_max, ts.heat_content, ts.pipes);
+      log::info(
+          "W3 heat: {} thermal steps, T mean {:.12g} K, min {:.6g} K, max {:.6g} K, heat content {:.12g} J, "
+          "{} pipes",
+          e.thermal_steps(), ts.t_mean, ts.t_min, ts.t_max, ts.heat_content, ts.pipes);
     if (bonded)
       log::info("W2 bonds: {} installed, {} intact, {} broken ({} tension, {} shear)", bonds, gs.bonds,
                 gs.broken_tension + gs.broken_shear, gs.broken_tension, gs.broken_shear);
@@ -189,9 +194,10 @@ int run_granular_bench(RunContext& ctx) {
       js["bonds_broken"] = gs.broken_tension + gs.broken_shear;
     }
     run.write_json("bench.json", js);
-    log::info("{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle, "
-              "{:.4g} ms CPU per step", workload, n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n,
-              1e3 * cpu / steps);
+    log::info(
+        "{}: {} particles x {} steps in {:.3f} s = {:.3f} M particle-steps/s ({:.3f} M per rank), {:.0f} B/particle, "
+        "{:.4g} ms CPU per step",
+        workload, n, steps, secs, rate / 1e6, rate / 1e6 / ctx.comm.size, rss / n, 1e3 * cpu / steps);
   }
   return 0;
 }

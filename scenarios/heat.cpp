@@ -42,29 +42,33 @@ std::string heating_markdown(const LabSetup& setup, long particles, const Engine
                              const std::vector<HeatingOutcome>& stages) {
   const ThermalParams& th = e.settings().thermal;
   std::string md = "# Heating a bonded specimen from its walls\n\n" + specimen_description(setup, particles) + "\n\n";
-  md += fmt::format("Walls {} during heating; thermal parameters: eta = {:.4g} K/(W m), c_v = {:.4g} J/(kg K), "
-                    "alpha = alpha_b = {:.3g} 1/K (Pan et al. 2024, Table 5); thermal law '{}'.\n\n",
-                    hs.servo_walls ? fmt::format("servo-controlled at {:.3g} Pa", hs.servo_stress)
-                                   : std::string("fixed (constrained expansion)"),
-                    th.resistance, th.specific_heat, th.expansion, e.settings().thermal_law.name);
-  md += "| T (C) | heating time (h) | T min / mean / max (C) | touching contacts | force-carrying contacts | "
-        "max contact force (N) | mean contact force (N) | intact bonds | broken so far, tension + shear | "
-        "strain increments | particles > 1 K from the target | largest wall stress (MPa) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md += fmt::format(
+      "Walls {} during heating; thermal parameters: eta = {:.4g} K/(W m), c_v = {:.4g} J/(kg K), "
+      "alpha = alpha_b = {:.3g} 1/K (Pan et al. 2024, Table 5); thermal law '{}'.\n\n",
+      hs.servo_walls ? fmt::format("servo-controlled at {:.3g} Pa", hs.servo_stress)
+                     : std::string("fixed (constrained expansion)"),
+      th.resistance, th.specific_heat, th.expansion, e.settings().thermal_law.name);
+  md +=
+      "| T (C) | heating time (h) | T min / mean / max (C) | touching contacts | force-carrying contacts | "
+      "max contact force (N) | mean contact force (N) | intact bonds | broken so far, tension + shear | "
+      "strain increments | particles > 1 K from the target | largest wall stress (MPa) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const HeatingOutcome& s : stages)
-    md += fmt::format("| {:.0f} | {:.3f} | {:.1f} / {:.1f} / {:.1f} | {} | {} | {:.4g} | {:.4g} | {} | {} + {} | {} | {} | "
-                      "{:.4g} |\n",
-                      s.target - kZeroCelsius, s.time / 3600.0, s.t_min - kZeroCelsius, s.t_mean - kZeroCelsius,
-                      s.t_max - kZeroCelsius, s.contacts, s.force_contacts, s.max_contact_force, s.mean_contact_force,
-                      s.bonds, s.broken_tension, s.broken_shear, s.strain_increments, s.unheated, s.wall_stress / 1e6);
+    md += fmt::format(
+        "| {:.0f} | {:.3f} | {:.1f} / {:.1f} / {:.1f} | {} | {} | {:.4g} | {:.4g} | {} | {} + {} | {} | {} | "
+        "{:.4g} |\n",
+        s.target - kZeroCelsius, s.time / 3600.0, s.t_min - kZeroCelsius, s.t_mean - kZeroCelsius,
+        s.t_max - kZeroCelsius, s.contacts, s.force_contacts, s.max_contact_force, s.mean_contact_force, s.bonds,
+        s.broken_tension, s.broken_shear, s.strain_increments, s.unheated, s.wall_stress / 1e6);
   md += "\n(T min and mean include the particles without any pipe, which no conduction reaches.)\n";
   const StudyReference& ref = study_reference();
-  md += fmt::format("\nThe study (Fig. 10, 50 x 100 mm specimen, PFC3D): the largest contact force rises from {:.2f} N "
-                    "to {:.2f} N ({:.2f}x) as the temperature rises, and the contact count first drops at 300 C. "
-                    "rockdem here: {:.4g} N -> {:.4g} N ({:.2f}x).\n\n",
-                    ref.fmax_cold_n, ref.fmax_hot_n, ref.fmax_hot_n / ref.fmax_cold_n, stages.front().max_contact_force,
-                    stages.back().max_contact_force,
-                    stages.back().max_contact_force / std::max(1e-300, stages.front().max_contact_force));
+  md += fmt::format(
+      "\nThe study (Fig. 10, 50 x 100 mm specimen, PFC3D): the largest contact force rises from {:.2f} N "
+      "to {:.2f} N ({:.2f}x) as the temperature rises, and the contact count first drops at 300 C. "
+      "rockdem here: {:.4g} N -> {:.4g} N ({:.2f}x).\n\n",
+      ref.fmax_cold_n, ref.fmax_hot_n, ref.fmax_hot_n / ref.fmax_cold_n, stages.front().max_contact_force,
+      stages.back().max_contact_force,
+      stages.back().max_contact_force / std::max(1e-300, stages.front().max_contact_force));
   md += kFurnaceTimeMapping;
   return md;
 }

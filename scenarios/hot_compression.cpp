@@ -26,10 +26,12 @@ std::string num(double x, const char* f = "{:.2f}") { return fmt::format(fmt::ru
 std::string tables34_markdown(const std::vector<double>& temps, const std::vector<LabOutcome>& res) {
   const StudyReference& ref = study_reference();
   const StudyHotRow* cold = ref.hot_row(25.0);
-  std::string t4 = "Table 4, UCS (MPa):\n\n| T (C) | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab | "
-                   "rockdem / rockdem(first T) | lab / lab(25 C) | E (GPa) |\n|---|---|---|---|---|---|---|---|\n";
-  std::string t3 = "Table 3, friction angle (deg):\n\n| T (C) | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab | "
-                   "cohesion (MPa) |\n|---|---|---|---|---|---|\n";
+  std::string t4 =
+      "Table 4, UCS (MPa):\n\n| T (C) | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab | "
+      "rockdem / rockdem(first T) | lab / lab(25 C) | E (GPa) |\n|---|---|---|---|---|---|---|---|\n";
+  std::string t3 =
+      "Table 3, friction angle (deg):\n\n| T (C) | lab | Pan et al. 2024 (PFC3D) | rockdem | rockdem vs lab | "
+      "cohesion (MPa) |\n|---|---|---|---|---|---|\n";
   const LoadingResult* u0 = res.empty() ? nullptr : res.front().ucs();
   for (std::size_t k = 0; k < temps.size(); ++k) {
     const StudyHotRow* s = ref.hot_row(temps[k]);
@@ -72,7 +74,8 @@ std::string tables34_csv(const std::vector<double>& temps, const std::vector<Lab
 // The heating each specimen went through before its tests (markdown table).
 std::string heating_table(const std::vector<HeatingOutcome>& heat, const std::vector<LabOutcome>& res, bool cooled) {
   std::string md = std::string("\nHeating before the tests (broken bonds are those of the heating") +
-                   (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | " + (cooled ? "heating + cooling" : "heating") +
+                   (cooled ? " and cooling" : "") + " alone):\n\n| T (C) | " +
+                   (cooled ? "heating + cooling" : "heating") +
                    " time (h) | strain increments | bonds broken tension + shear | max contact force" +
                    (cooled ? " hot" : "") +
                    " (N) | largest wall stress after (MPa) | bonds broken unloading before the UCS test | strain "
@@ -137,10 +140,11 @@ int run_hot_compression(RunContext& ctx) {
                                cooled ? fmt::format("tested after cooling back to {:.0f} C", hs.start - kZeroCelsius)
                                       : "tested hot") +
                    specimen_description(setup, res.front().particles) + "\n\n";
-  md += fmt::format("Confinements {} MPa; walls {} while heating; thermal law '{}'. Lab and PFC3D values: Pan et al. "
-                    "(2024), Appl. Sci. 14, 2258, Tables 3 and 4.\n\n",
-                    conf, hs.servo_walls ? fmt::format("servo-controlled at {:.3g} Pa", hs.servo_stress) : "fixed",
-                    lab.engine().settings().thermal_law.name);
+  md += fmt::format(
+      "Confinements {} MPa; walls {} while heating; thermal law '{}'. Lab and PFC3D values: Pan et al. "
+      "(2024), Appl. Sci. 14, 2258, Tables 3 and 4.\n\n",
+      conf, hs.servo_walls ? fmt::format("servo-controlled at {:.3g} Pa", hs.servo_stress) : "fixed",
+      lab.engine().settings().thermal_law.name);
   md += tables34_markdown(temps, res) + heating_table(heat, res, cooled) + kFurnaceTimeMapping;
   run.write_text("tables34.md", md);
   run.write_text("tables34.csv", tables34_csv(temps, res, cooled));

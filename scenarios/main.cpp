@@ -40,8 +40,8 @@ int run_command(const Comm& comm, const std::string& file, const std::vector<std
   if (it == reg.end()) {
     std::string names;
     for (const auto& [k, v] : reg) names += (names.empty() ? "" : ", ") + k;
-    throw ConfigError(fmt::format("{}: key 'run.scenario': unknown scenario '{}' (known: {})", cfg.source(),
-                                  scenario, names));
+    throw ConfigError(
+        fmt::format("{}: key 'run.scenario': unknown scenario '{}' (known: {})", cfg.source(), scenario, names));
   }
   if (!restart.empty() && !it->second.restartable)
     throw ConfigError(fmt::format("--restart: scenario '{}' cannot continue from a checkpoint", scenario));
@@ -100,12 +100,13 @@ int main(int argc, char** argv) {
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
 
-  CLI::App app{fmt::format("rockdem {} - MPI-parallel bonded-particle DEM for thermo-mechanical rock cutting",
-                           kVersion)};
+  CLI::App app{
+      fmt::format("rockdem {} - MPI-parallel bonded-particle DEM for thermo-mechanical rock cutting", kVersion)};
   app.set_version_flag("--version", fmt::format("rockdem {} ({})", kVersion, kGitRevision));
   app.require_subcommand(1);
-  auto* run = app.add_subcommand("run", "Run a scenario described by a TOML file (default: the embedded "
-                                        "pack-and-settle specimen, examples/pack_specimen.toml)");
+  auto* run = app.add_subcommand("run",
+                                 "Run a scenario described by a TOML file (default: the embedded "
+                                 "pack-and-settle specimen, examples/pack_specimen.toml)");
   std::string file, output;
   std::vector<std::string> sets;
   bool quiet = false;
@@ -117,15 +118,17 @@ int main(int argc, char** argv) {
   run->add_option("--restart", restart,
                   "Continue from a checkpoint: 'latest' (the newest in checkpoint.dir) or a checkpoint file; "
                   "the configuration may differ only in run.output, output.*, checkpoint.* and the step limits");
-  auto* info_cmd = app.add_subcommand("info", "Print what a checkpoint file holds (step, time, counts, walls, "
-                                          "configuration) after checking its checksums");
+  auto* info_cmd = app.add_subcommand("info",
+                                      "Print what a checkpoint file holds (step, time, counts, walls, "
+                                      "configuration) after checking its checksums");
   std::string info_file;
   bool no_verify = false;
   info_cmd->add_option("file", info_file, "Checkpoint file (.h5)")->required();
   info_cmd->add_flag("--no-verify", no_verify, "Skip reading every dataset to check its checksum");
-  auto* cal = app.add_subcommand("calibrate", "Search micro-parameters that reproduce macro targets ([calibrate] "
-                                              "table: E, UCS, friction_angle, poisson, tolerance) with compression "
-                                              "tests; exit code 3 if not converged");
+  auto* cal = app.add_subcommand("calibrate",
+                                 "Search micro-parameters that reproduce macro targets ([calibrate] "
+                                 "table: E, UCS, friction_angle, poisson, tolerance) with compression "
+                                 "tests; exit code 3 if not converged");
   std::string cal_file;
   cal->add_option("file", cal_file, "Scenario file (TOML) of a compression lab")->required()->check(CLI::ExistingFile);
   cal->add_option("--set", sets, "Override a key (repeatable)");

@@ -39,8 +39,8 @@ int run_pack(RunContext& ctx) {
     restart_path = ctx.restart == "latest" ? latest_checkpoint(cks.dir) : ctx.restart;
     const CheckpointSummary sum = read_checkpoint_summary(ctx.comm, restart_path, false);
     if (sum.scenario != "pack")
-      throw CheckpointError(fmt::format("checkpoint {}: written by scenario '{}', not 'pack'", restart_path,
-                                        sum.scenario));
+      throw CheckpointError(
+          fmt::format("checkpoint {}: written by scenario '{}', not 'pack'", restart_path, sum.scenario));
     check_restart_config(restart_path, sum.config_toml, cfg.resolved_toml());
   }
   const ScenarioRun run(ctx, "pack");
@@ -65,11 +65,12 @@ int run_pack(RunContext& ctx) {
     seed = rr.meta.seed;
     from = PackPosition::from_state(rr.meta.state);
     scale0 = rr.meta.state.get("pack.scale0");
-    log::info("pack: restarted from {} (step {}, t = {:.6g} s, {} particles, written on {} ranks, now {}{}): read "
-              "{:.2f} MB in {:.3f} s = {:.1f} MB/s",
-              restart_path, rr.step, rr.time, rr.particles, rr.ranks_written, ctx.comm.size,
-              rr.same_partition ? ", same partition" : ", repartitioned with METIS", rr.bytes / 1e6, rr.seconds,
-              rr.seconds > 0 ? rr.bytes / 1e6 / rr.seconds : 0.0);
+    log::info(
+        "pack: restarted from {} (step {}, t = {:.6g} s, {} particles, written on {} ranks, now {}{}): read "
+        "{:.2f} MB in {:.3f} s = {:.1f} MB/s",
+        restart_path, rr.step, rr.time, rr.particles, rr.ranks_written, ctx.comm.size,
+        rr.same_partition ? ", same partition" : ", repartitioned with METIS", rr.bytes / 1e6, rr.seconds,
+        rr.seconds > 0 ? rr.bytes / 1e6 / rr.seconds : 0.0);
     log::info("pack: resuming stage {} (growth step {}, {} steps into it)", from.stage, from.growth, from.steps_done);
     if (from.stage == 4) {
       log::info("pack: the checkpoint is of a finished run; nothing to do");
@@ -117,9 +118,10 @@ int run_pack(RunContext& ctx) {
                                       {"simulated_time_s", e.time()},
                                       {"wall_seconds", loop},
                                       {"ranks", ctx.comm.size}});
-  log::info("pack: porosity {:.4f}, coordination {:.3f}, mean stress {:.4g} Pa (target {:.4g}), unbalanced ratio {:.2e}{}",
-            cs.porosity, g.coordination(), cs.mean_stress(), ps.stress, g.unbalanced_ratio(),
-            res.converged ? "" : "  (NOT converged within the step limits)");
+  log::info(
+      "pack: porosity {:.4f}, coordination {:.3f}, mean stress {:.4g} Pa (target {:.4g}), unbalanced ratio {:.2e}{}",
+      cs.porosity, g.coordination(), cs.mean_stress(), ps.stress, g.unbalanced_ratio(),
+      res.converged ? "" : "  (NOT converged within the step limits)");
   if (cks.at_end) ck.write(e, PackPosition{4, 0, 0, res.converged}.to_state(scale0), "end");
   return run.finish();
 }

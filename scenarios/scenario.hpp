@@ -15,10 +15,10 @@ namespace rockdem {
 struct RunContext {
   Comm comm;
   Config& cfg;
-  std::filesystem::path out;   // output folder (created)
+  std::filesystem::path out;  // output folder (created)
   std::uint64_t seed = 1;
   std::string command_line;
-  std::string restart = {};    // --restart: "latest", a checkpoint path, or empty
+  std::string restart = {};  // --restart: "latest", a checkpoint path, or empty
 };
 
 struct ScenarioInfo {

@@ -177,8 +177,7 @@ bool restart_key_overridable(std::string_view key);
 // Throws CheckpointError naming `path` and every key outside restart_overridable_keys()
 // whose resolved value differs between the checkpoint and the restart (or exists in only
 // one of them).
-void check_restart_config(const std::string& path, const std::string& checkpoint_toml,
-                          const std::string& restart_toml);
+void check_restart_config(const std::string& path, const std::string& checkpoint_toml, const std::string& restart_toml);
 
 // checkpoint_<step, 10 digits>.h5
 std::string checkpoint_file_name(long step);

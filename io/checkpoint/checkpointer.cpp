@@ -91,10 +91,11 @@ std::string Checkpointer::write(Engine& e, const ScenarioState& state, const cha
   last_path_ = path;
   last_write_wall_ = Clock::now();
   const double mb = static_cast<double>(r.bytes) / 1e6;
-  log::info("checkpoint ({}): step {} t = {:.6g} s -> {} ({:.2f} MB in {:.3f} s = {:.1f} MB/s; gather {:.3f}, "
-            "write {:.3f}, verify {:.3f}, sync {:.3f} s)",
-            why, e.step_index(), e.time(), path, mb, r.seconds, r.seconds > 0 ? mb / r.seconds : 0.0,
-            r.gather_seconds, r.write_seconds, r.verify_seconds, r.sync_seconds);
+  log::info(
+      "checkpoint ({}): step {} t = {:.6g} s -> {} ({:.2f} MB in {:.3f} s = {:.1f} MB/s; gather {:.3f}, "
+      "write {:.3f}, verify {:.3f}, sync {:.3f} s)",
+      why, e.step_index(), e.time(), path, mb, r.seconds, r.seconds > 0 ? mb / r.seconds : 0.0, r.gather_seconds,
+      r.write_seconds, r.verify_seconds, r.sync_seconds);
   prune();
   return path;
 }
@@ -130,7 +131,8 @@ void Checkpointer::prune() const {
 std::string Checkpointer::stop_reason() const {
   switch (stop_) {
     case Stop::kSignal: return signal_name(stop_signal_);
-    case Stop::kWalltime: return fmt::format("the wall-time budget (checkpoint.walltime_minutes = {})", s_.walltime_minutes);
+    case Stop::kWalltime:
+      return fmt::format("the wall-time budget (checkpoint.walltime_minutes = {})", s_.walltime_minutes);
     default: return "nothing";
   }
 }

@@ -29,15 +29,15 @@ namespace rockdem {
 inline constexpr int kExitStopped = 75;
 
 struct CheckpointSettings {
-  std::string dir;                // checkpoint.dir (default <output>/checkpoints)
-  long every_steps = 0;           // checkpoint.every_steps (0 = off)
-  double every_sim_seconds = 0;   // checkpoint.every_seconds_simulated [s] (0 = off)
-  double every_minutes = 0;       // checkpoint.every_minutes, wall clock (0 = off)
-  double walltime_minutes = 0;    // checkpoint.walltime_minutes: stop budget (0 = none)
-  int keep = 2;                   // checkpoint.keep: last K files kept
-  long poll_every = 10;           // checkpoint.poll_every: steps between signal/clock polls
-  bool at_end = false;            // checkpoint.at_end: also write one when the run finishes
-  bool fsync = true;              // checkpoint.fsync: flush to disk before renaming
+  std::string dir;               // checkpoint.dir (default <output>/checkpoints)
+  long every_steps = 0;          // checkpoint.every_steps (0 = off)
+  double every_sim_seconds = 0;  // checkpoint.every_seconds_simulated [s] (0 = off)
+  double every_minutes = 0;      // checkpoint.every_minutes, wall clock (0 = off)
+  double walltime_minutes = 0;   // checkpoint.walltime_minutes: stop budget (0 = none)
+  int keep = 2;                  // checkpoint.keep: last K files kept
+  long poll_every = 10;          // checkpoint.poll_every: steps between signal/clock polls
+  bool at_end = false;           // checkpoint.at_end: also write one when the run finishes
+  bool fsync = true;             // checkpoint.fsync: flush to disk before renaming
 };
 
 CheckpointSettings read_checkpoint_settings(Config& cfg, const std::filesystem::path& out);

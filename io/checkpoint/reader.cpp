@@ -20,8 +20,7 @@ using h5::Handle;
 std::string type_name(hid_t t) {
   switch (H5Tget_class(t)) {
     case H5T_FLOAT: return fmt::format("float{}", 8 * H5Tget_size(t));
-    case H5T_INTEGER:
-      return fmt::format("{}int{}", H5Tget_sign(t) == H5T_SGN_NONE ? "u" : "", 8 * H5Tget_size(t));
+    case H5T_INTEGER: return fmt::format("{}int{}", H5Tget_sign(t) == H5T_SGN_NONE ? "u" : "", 8 * H5Tget_size(t));
     case H5T_STRING: return "string";
     default: return "other";
   }
@@ -191,9 +190,10 @@ void Reader::open() {
   if (*layout != kCheckpointLayoutVersion) {
     const auto ver = attr_string("rockdem_version").value_or("?");
     const auto git = attr_string("git_revision").value_or("?");
-    fail(fmt::format("layout version {} (written by rockdem {}, git {}); this rockdem {} reads layout version {} "
-                     "only",
-                     *layout, ver, git, kVersion, kCheckpointLayoutVersion));
+    fail(
+        fmt::format("layout version {} (written by rockdem {}, git {}); this rockdem {} reads layout version {} "
+                    "only",
+                    *layout, ver, git, kVersion, kCheckpointLayoutVersion));
   }
 }
 

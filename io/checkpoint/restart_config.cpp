@@ -54,8 +54,8 @@ std::map<std::string, std::string> flat_toml(const std::string& path, const std:
 }  // namespace
 
 const std::vector<std::string>& restart_overridable_keys() {
-  static const std::vector<std::string> keys{"run.output",          "output.*",          "checkpoint.*",
-                                             "pack.settle_steps_max", "pack.servo_steps_max"};
+  static const std::vector<std::string> keys{"run.output", "output.*", "checkpoint.*", "pack.settle_steps_max",
+                                             "pack.servo_steps_max"};
   return keys;
 }
 
@@ -90,9 +90,10 @@ void check_restart_config(const std::string& path, const std::string& checkpoint
   if (lines.empty()) return;
   std::string allowed;
   for (const auto& k : restart_overridable_keys()) allowed += (allowed.empty() ? "" : ", ") + k;
-  throw CheckpointError(fmt::format("checkpoint {}: the configuration conflicts with the checkpoint's "
-                                    "(a restart may change only {}):\n{}",
-                                    path, allowed, fmt::join(lines, "\n")));
+  throw CheckpointError(
+      fmt::format("checkpoint {}: the configuration conflicts with the checkpoint's "
+                  "(a restart may change only {}):\n{}",
+                  path, allowed, fmt::join(lines, "\n")));
 }
 
 }  // namespace rockdem

@@ -124,8 +124,8 @@ void read_bonds(const Comm& c, Reader& r, const Rows& b, const ParticleStore& p,
     const auto v = r.rows<double>(fmt::format("/bonds/{}", f.name), 1, en.offset, en.count, en.total);
     for (hsize_t k = 0; k < en.count; ++k) h.bonds[k].state.*f.member = v[k];
   }
-  const auto status =
-      r.rows<std::uint8_t>(fmt::format("/bonds/{}", kBondStatusField), 1, en.offset, en.count, en.total);
+  const auto status = r.rows<std::uint8_t>(fmt::format("/bonds/{}", kBondStatusField), 1, en.offset, en.count,
+                                           en.total);
   for (hsize_t k = 0; k < en.count; ++k) h.bonds[k].state.status = static_cast<BondStatus>(status[k]);
 }
 

@@ -131,8 +131,7 @@ WallColumns read_walls(Reader& r) {
 }
 
 void check_walls_match(const Reader& r, const WallColumns& saved, const std::vector<Wall>& walls) {
-  if (walls.size() != saved.size())
-    r.fail(fmt::format("it has {} walls, this run has {}", saved.size(), walls.size()));
+  if (walls.size() != saved.size()) r.fail(fmt::format("it has {} walls, this run has {}", saved.size(), walls.size()));
   for (std::size_t k = 0; k < saved.size(); ++k)
     if (walls[k].name != saved.name[k] || shape_code(walls[k]) != saved.shape[k])
       r.fail(fmt::format("wall {} is '{}' ({}) in the checkpoint but '{}' ({}) in this run", k, saved.name[k],
@@ -157,15 +156,17 @@ void apply_walls(const WallColumns& w, std::vector<Wall>& walls) {
 std::string describe_wall(const WallColumns& w, std::size_t k) {
   const Vec3 p = row3(w.point, k), d = row3(w.dir, k), v = row3(w.vel, k), f = row3(w.force, k);
   std::string geo = w.shape[k] == 0
-                        ? fmt::format("point ({:.6g}, {:.6g}, {:.6g}) normal ({:.3g}, {:.3g}, {:.3g}) velocity "
-                                      "({:.4g}, {:.4g}, {:.4g}) m/s",
-                                      p.x(), p.y(), p.z(), d.x(), d.y(), d.z(), v.x(), v.y(), v.z())
-                        : fmt::format("axis ({:.3g}, {:.3g}, {:.3g}) radius {:.6g} m radial velocity {:.4g} m/s",
-                                      d.x(), d.y(), d.z(), w.radius[k], w.rvel[k]);
-  return fmt::format("{} ({}): {}, fric {:.3g}; load: normal {:.6g} N, force ({:.4g}, {:.4g}, {:.4g}) N, "
-                     "{} contacts{}",
-                     w.name[k], shape_name(w.shape[k]), geo, w.fric[k], w.normal[k], f.x(), f.y(), f.z(),
-                     w.contacts[k], std::isnan(w.temp[k]) ? std::string() : fmt::format(", T = {:.6g} K", w.temp[k]));
+                        ? fmt::format(
+                              "point ({:.6g}, {:.6g}, {:.6g}) normal ({:.3g}, {:.3g}, {:.3g}) velocity "
+                              "({:.4g}, {:.4g}, {:.4g}) m/s",
+                              p.x(), p.y(), p.z(), d.x(), d.y(), d.z(), v.x(), v.y(), v.z())
+                        : fmt::format("axis ({:.3g}, {:.3g}, {:.3g}) radius {:.6g} m radial velocity {:.4g} m/s", d.x(),
+                                      d.y(), d.z(), w.radius[k], w.rvel[k]);
+  return fmt::format(
+      "{} ({}): {}, fric {:.3g}; load: normal {:.6g} N, force ({:.4g}, {:.4g}, {:.4g}) N, "
+      "{} contacts{}",
+      w.name[k], shape_name(w.shape[k]), geo, w.fric[k], w.normal[k], f.x(), f.y(), f.z(), w.contacts[k],
+      std::isnan(w.temp[k]) ? std::string() : fmt::format(", T = {:.6g} K", w.temp[k]));
 }
 
 }  // namespace rockdem::ckpt

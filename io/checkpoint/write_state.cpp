@@ -143,8 +143,8 @@ void write_engine(Engine& e, const CheckpointMeta& meta, Writer& w) {
 }
 
 // The root attributes: what `rockdem info` and h5dump show first, and the format check.
-void write_root_attributes(const Engine& e, const CheckpointMeta& meta, Writer& w, const Block& pb,
-                           std::size_t entries, long bonds) {
+void write_root_attributes(const Engine& e, const CheckpointMeta& meta, Writer& w, const Block& pb, std::size_t entries,
+                           long bonds) {
   const Comm& c = e.comm();
   w.attr("format", std::string(kFormat));
   w.attr("layout_version", static_cast<std::int32_t>(kCheckpointLayoutVersion));

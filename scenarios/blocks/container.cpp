@@ -145,7 +145,8 @@ bool Container::inside(const Vec3& x, double m) const {
 
 double Container::generate(Engine& e, const ParticleSpec& spec, double porosity, std::uint64_t seed) const {
   const double volume = (shape_ == Shape::kCylinder ? std::numbers::pi * 0.25 * size_.x() * size_.x()
-                                                     : size_.x() * size_.y()) * size_.z();
+                                                    : size_.x() * size_.y()) *
+                        size_.z();
   const long n_target = std::lround((1.0 - porosity) * volume / spec.mean_volume());
   if (n_target < 1) throw std::runtime_error("the container is too small for one particle");
   // Lattice spacing: shrink until enough sites lie inside, half a spacing from every wall.

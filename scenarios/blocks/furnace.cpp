@@ -50,9 +50,26 @@ HeatingRecorder::HeatingRecorder(const std::filesystem::path& out, const Comm& c
       snaps((out / "snapshots_heating").string(), "heating") {}
 
 std::vector<std::string> HeatingRecorder::columns() {
-  return {"time", "thermal_step", "wall_T", "T_min", "T_mean", "T_max", "pending", "contacts", "force_contacts",
-          "bonds", "broken_tension", "broken_shear", "max_contact_force", "mean_contact_force", "wall_heat",
-          "strain_increments", "mech_steps", "sigma_lateral", "sigma_top", "sigma_bottom"};
+  return {"time",
+          "thermal_step",
+          "wall_T",
+          "T_min",
+          "T_mean",
+          "T_max",
+          "pending",
+          "contacts",
+          "force_contacts",
+          "bonds",
+          "broken_tension",
+          "broken_shear",
+          "max_contact_force",
+          "mean_contact_force",
+          "wall_heat",
+          "strain_increments",
+          "mech_steps",
+          "sigma_lateral",
+          "sigma_top",
+          "sigma_bottom"};
 }
 
 double max_contact_force(const Engine& e) {
@@ -113,9 +130,11 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
   const long strain_count =
       std::max(1L, static_cast<long>(std::ceil(hs.strain_fraction * static_cast<double>(g0.particles))));
   double dt = e.thermal_timestep();
-  log::info("heating to {:.2f} K ({:.0f} C): walls from {:.2f} K at {:.3g} K/min (ramp {:.0f} s), hold up to {:.0f} s, "
-            "thermal dt {:.4g} s, walls {}", target, target - kZeroCelsius, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
-            hs.servo_walls ? fmt::format("servo at {:.3g} Pa", hs.servo_stress) : std::string("fixed"));
+  log::info(
+      "heating to {:.2f} K ({:.0f} C): walls from {:.2f} K at {:.3g} K/min (ramp {:.0f} s), hold up to {:.0f} s, "
+      "thermal dt {:.4g} s, walls {}",
+      target, target - kZeroCelsius, tw0, hs.rate * 60.0, ramp, hs.hold, dt,
+      hs.servo_walls ? fmt::format("servo at {:.3g} Pa", hs.servo_stress) : std::string("fixed"));
   box.stop(e);
   double t = 0.0, q_peak = 0.0;
   auto record = [&](const ThermalStats& ts, double tw) {
@@ -125,13 +144,26 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     const ContainerState cs = box.measure(e, g.ball_volume);
     double q = 0.0;
     for (int w : heaters) q += walls[w].heat_flow;
-    rec->series.row({t_offset + t, static_cast<double>(rec->thermal_steps), tw, ts.t_min, ts.t_mean, ts.t_max,
-                     ts.pending, static_cast<double>(g.contacts), static_cast<double>(g.force_contacts),
-                     static_cast<double>(g.bonds), static_cast<double>(g.broken_tension - rec->broken_base[0]),
-                     static_cast<double>(g.broken_shear - rec->broken_base[1]), max_contact_force(e),
-                     g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0, q,
-                     static_cast<double>(out.strain_increments), static_cast<double>(out.mech_steps),
-                     cs.sigma_lateral, cs.sigma_top, cs.sigma_bottom});
+    rec->series.row({t_offset + t,
+                     static_cast<double>(rec->thermal_steps),
+                     tw,
+                     ts.t_min,
+                     ts.t_mean,
+                     ts.t_max,
+                     ts.pending,
+                     static_cast<double>(g.contacts),
+                     static_cast<double>(g.force_contacts),
+                     static_cast<double>(g.bonds),
+                     static_cast<double>(g.broken_tension - rec->broken_base[0]),
+                     static_cast<double>(g.broken_shear - rec->broken_base[1]),
+                     max_contact_force(e),
+                     g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0,
+                     q,
+                     static_cast<double>(out.strain_increments),
+                     static_cast<double>(out.mech_steps),
+                     cs.sigma_lateral,
+                     cs.sigma_top,
+                     cs.sigma_bottom});
   };
   for (;;) {
     const double tw = t >= ramp ? target : tw0 + sign * hs.rate * t;
@@ -155,7 +187,8 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
       if (rec) write_breaks(e, stage, t_offset + t, rec->cracks);
     }
     if (rec && (out.thermal_steps % hs.record_every == 0 || done)) record(ts, tw);
-    if (rec && std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end()) {
+    if (rec &&
+        std::find(hs.snapshot_steps.begin(), hs.snapshot_steps.end(), rec->thermal_steps) != hs.snapshot_steps.end()) {
       const ScopedPhase output(e.timers(), Phase::kOutput);
       rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, t_offset + t);
     }
@@ -187,17 +220,18 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     rec->time_offset = out.time;
     rec->snaps.write(e.comm(), e.particles(), rec->thermal_steps, out.time);
   }
-  log::info("heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
-            "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles more than 1 K from the target), {} contacts, max contact force "
-            "{:.4g} N, bonds broken {} tension + {} shear, largest wall stress {:.4g} MPa",
-            target - kZeroCelsius, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
-            out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear,
-            out.wall_stress / 1e6);
+  log::info(
+      "heated to {:.0f} C after {:.0f} s ({} thermal steps, {} strain increments, {} mechanical steps): "
+      "T {:.2f}..{:.2f} K (mean {:.2f}; {} particles more than 1 K from the target), {} contacts, max contact force "
+      "{:.4g} N, bonds broken {} tension + {} shear, largest wall stress {:.4g} MPa",
+      target - kZeroCelsius, t, out.thermal_steps, out.strain_increments, out.mech_steps, out.t_min, out.t_max,
+      out.t_mean, out.unheated, out.contacts, out.max_contact_force, out.broken_tension, out.broken_shear,
+      out.wall_stress / 1e6);
   return out;
 }
 
-ConductivityResult measure_conductivity(Engine& e, const Container& box, double density, double start,
-                                        double delta_t, double cut_time) {
+ConductivityResult measure_conductivity(Engine& e, const Container& box, double density, double start, double delta_t,
+                                        double cut_time) {
   ConductivityResult c;
   c.cut_time = cut_time;
   const SpecimenState saved = SpecimenState::save(e);
@@ -275,8 +309,8 @@ ConductivityResult measure_conductivity(Engine& e, const Container& box, double 
 
 std::string conductivity_markdown(const ConductivityResult& c, double eta) {
   std::string s;
-  s += fmt::format("Steady 1-D conduction between the platens (eta = {:.4g} K/(W m), {} thermal steps, {}):\n\n",
-                   eta, c.thermal_steps, c.converged ? "converged to |Q_top + Q_bottom| < 1e-4 Q" : "NOT converged");
+  s += fmt::format("Steady 1-D conduction between the platens (eta = {:.4g} K/(W m), {} thermal steps, {}):\n\n", eta,
+                   c.thermal_steps, c.converged ? "converged to |Q_top + Q_bottom| < 1e-4 Q" : "NOT converged");
   s += "| quantity | value |\n|---|---|\n";
   s += fmt::format("| heat flow Q (W) | {:.5g} |\n", c.q);
   s += fmt::format("| k from the interior gradient, Q / (A dT/dz) (W/(m K)) | {:.4g} |\n", c.k_gradient);

@@ -52,13 +52,13 @@ struct HeatingSettings {
   // one-particle rule each such jump forced a strain step (the 50 x 100 mm specimen took one
   // every 1-2 thermal steps by 60 C). 0 restores the one-particle rule.
   double strain_fraction = 0.01;
-  long relax_steps = 1000;         // most mechanical steps after each strain increment
+  long relax_steps = 1000;  // most mechanical steps after each strain increment
   long relax_min = 50;
-  double relax_ratio = 1e-3;       // unbalanced-force ratio that ends a relaxation early
-  bool servo_walls = false;        // false: walls fixed during heating; true: servo at servo_stress
-  double servo_stress = 1.0e5;     // [Pa]
+  double relax_ratio = 1e-3;    // unbalanced-force ratio that ends a relaxation early
+  bool servo_walls = false;     // false: walls fixed during heating; true: servo at servo_stress
+  double servo_stress = 1.0e5;  // [Pa]
   double servo_alpha = 0.5, servo_vmax = 0.05;
-  long record_every = 20;          // thermal steps between time-series rows
+  long record_every = 20;                                      // thermal steps between time-series rows
   std::vector<long> snapshot_steps = {500, 1000, 2000, 3000};  // thermal step counts (the study's)
   double progress_seconds = 10.0;
 };
@@ -67,20 +67,20 @@ HeatingSettings read_heating_settings(Config& cfg, double start_temperature, boo
 
 // State of the specimen after a heating stage (global values).
 struct HeatingOutcome {
-  double target = 0;                 // [K]
-  double time = 0;                   // simulated heating time so far [s]
+  double target = 0;  // [K]
+  double time = 0;    // simulated heating time so far [s]
   long thermal_steps = 0, strain_increments = 0, mech_steps = 0;
   double t_min = 0, t_mean = 0, t_max = 0;
-  long contacts = 0;                 // touching ball-ball contacts
-  long force_contacts = 0;           // touching or bonded
+  long contacts = 0;        // touching ball-ball contacts
+  long force_contacts = 0;  // touching or bonded
   long bonds = 0;
   long broken_tension = 0, broken_shear = 0;  // bonds broken during this heating stage
-  double max_contact_force = 0;      // [N], linear + bond parts
-  double mean_contact_force = 0;     // [N]
-  double wall_heat = 0;              // total power from the walls at the end [W]
-  double wall_stress = 0;            // largest wall stress at the end [Pa] (locked in by fixed walls)
-  long unheated = 0;                 // particles more than 1 K from the target: without pipes,
-                                     // or not reached when the hold ran out
+  double max_contact_force = 0;               // [N], linear + bond parts
+  double mean_contact_force = 0;              // [N]
+  double wall_heat = 0;                       // total power from the walls at the end [W]
+  double wall_stress = 0;                     // largest wall stress at the end [Pa] (locked in by fixed walls)
+  long unheated = 0;                          // particles more than 1 K from the target: without pipes,
+                                              // or not reached when the hold ran out
 };
 
 // Records a heating run: time-series rows (heating.csv), snapshots, crack rows.
@@ -91,8 +91,8 @@ class HeatingRecorder {
   CsvWriter series;
   CsvWriter cracks;
   SnapshotSeries snaps;
-  double time_offset = 0;  // simulated heating time before this stage
-  long thermal_steps = 0;  // over all stages
+  double time_offset = 0;        // simulated heating time before this stage
+  long thermal_steps = 0;        // over all stages
   long broken_base[2] = {0, 0};  // engine's broken-bond totals (tension, shear) before heating
 };
 
@@ -114,16 +114,16 @@ struct ConductivityResult {
   double k_formula = 0;   // Z (1 - n) / (4 pi eta R^2) with the measured Z, n, mean R (§8.4)
   double q = 0;           // steady heat flow [W]
   double area = 0, height = 0, porosity = 0, coordination = 0, mean_radius = 0;
-  double diffusivity = 0;        // k_gradient / (rho (1 - n) c_v) [m^2/s]
-  double cut_time = 0.1;         // [s]
-  double diffusion_length = 0;   // sqrt(kappa cut_time) [m]
-  double tau_wall = 0;           // m c_v eta R of a mean ball on a hot wall [s]
-  double heated_fraction = 0;    // 1 - exp(-cut_time / tau_wall): how far that ball heats in the cut
+  double diffusivity = 0;       // k_gradient / (rho (1 - n) c_v) [m^2/s]
+  double cut_time = 0.1;        // [s]
+  double diffusion_length = 0;  // sqrt(kappa cut_time) [m]
+  double tau_wall = 0;          // m c_v eta R of a mean ball on a hot wall [s]
+  double heated_fraction = 0;   // 1 - exp(-cut_time / tau_wall): how far that ball heats in the cut
   long thermal_steps = 0;
   bool converged = false;
 };
-ConductivityResult measure_conductivity(Engine& e, const Container& box, double density, double start,
-                                        double delta_t, double cut_time);
+ConductivityResult measure_conductivity(Engine& e, const Container& box, double density, double start, double delta_t,
+                                        double cut_time);
 std::string conductivity_markdown(const ConductivityResult& c, double eta);
 
 }  // namespace rockdem

@@ -42,8 +42,8 @@ PackSettings read_pack_settings(Config& cfg) {
 PackRecorder::PackRecorder(RunContext& ctx, Engine& e, const Container& box, long resume_after_step)
     : e_(e),
       csv_((ctx.out / "timeseries.csv").string(),
-           {"step", "time", "dt", "stage", "porosity", "coordination", "unbalanced_ratio", "sigma_lateral",
-            "sigma_top", "sigma_bottom", "width", "height", "kinetic", "contacts", "wall_contacts", "rebuilds"},
+           {"step", "time", "dt", "stage", "porosity", "coordination", "unbalanced_ratio", "sigma_lateral", "sigma_top",
+            "sigma_bottom", "width", "height", "kinetic", "contacts", "wall_contacts", "rebuilds"},
            ctx.comm.root(), static_cast<double>(resume_after_step)),
       progress_("pack", 0, 10.0) {}
 
@@ -123,8 +123,10 @@ PackPosition PackPosition::from_state(const ScenarioState& s) {
   p.steps_done = static_cast<long>(s.get("pack.steps_done"));
   p.converged = s.get("pack.converged") != 0.0;
   if (p.stage < 1 || p.stage > 4 || p.growth < 0 || p.steps_done < 0)
-    throw CheckpointError(fmt::format("pack: the checkpoint's scenario position (stage {}, growth {}, {} steps) is "
-                                      "invalid", p.stage, p.growth, p.steps_done));
+    throw CheckpointError(
+        fmt::format("pack: the checkpoint's scenario position (stage {}, growth {}, {} steps) is "
+                    "invalid",
+                    p.stage, p.growth, p.steps_done));
   return p;
 }
 
@@ -148,8 +150,7 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
       const long before = k == pos.growth ? pos.steps_done : 0;
       // A restart inside growth step k has its radii already (they are in the checkpoint).
       if (before == 0) set_radius_scale(e, spec, scale0 + (1.0 - scale0) * k / ps.growth_stages, seed);
-      if (cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, before, ck, at(1, k, false)) ==
-          CycleEnd::kStopped)
+      if (cycle(e, box, 1, ps.stage_steps, ps, rec, snaps, never, before, ck, at(1, k, false)) == CycleEnd::kStopped)
         return {false, true};
     }
     pos = {2, 0, 0, false};
@@ -157,8 +158,8 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
   // Stage 2: cycle to equilibrium at the true radii.
   if (pos.stage == 2) {
     auto settled = [&](const ContainerState&, const GlobalStats& g) { return g.unbalanced_ratio() < ps.ratio_tol; };
-    const CycleEnd end =
-        cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, pos.steps_done, ck, at(2, 0, false));
+    const CycleEnd end = cycle(e, box, 2, ps.settle_steps_max, ps, rec, snaps, settled, pos.steps_done, ck,
+                               at(2, 0, false));
     if (end == CycleEnd::kStopped) return {false, true};
     pos = {3, 0, 0, end == CycleEnd::kDone};
   }
@@ -172,8 +173,8 @@ PackResult run_pack_stages(Engine& e, const Container& box, const ParticleSpec& 
              std::abs(cs.sigma_bottom - ps.stress) < tol && g.unbalanced_ratio() < ps.ratio_tol;
     };
     const ScopedHook servo(e, HookPoint::kAfterForces, "servo walls", box.servo_hook(sp, sp));
-    const CycleEnd end =
-        cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, pos.steps_done, ck, at(3, 0, pos.converged));
+    const CycleEnd end = cycle(e, box, 3, ps.servo_steps_max, ps, rec, snaps, within, pos.steps_done, ck,
+                               at(3, 0, pos.converged));
     if (end == CycleEnd::kStopped) return {false, true};
     res.converged = end == CycleEnd::kDone;
     box.stop(e);

@@ -35,9 +35,10 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.release_limit = cfg.get_double("test.release_limit", std::max(l.release_limit, 10.0 * l.seating_stress),
                                    Range::positive());
   if (l.release_limit <= l.seating_stress)
-    throw ConfigError(fmt::format("{}: key 'test.release_limit': {:.4g} Pa must exceed the seating stress "
-                                  "pack.stress = {:.4g} Pa that a UCS test unloads to", cfg.source(),
-                                  l.release_limit, l.seating_stress));
+    throw ConfigError(
+        fmt::format("{}: key 'test.release_limit': {:.4g} Pa must exceed the seating stress "
+                    "pack.stress = {:.4g} Pa that a UCS test unloads to",
+                    cfg.source(), l.release_limit, l.seating_stress));
   l.unload_steps_max = cfg.get_int("test.unload_steps_max", l.unload_steps_max, {1.0, std::nullopt});
   l.servo_alpha = cfg.get_double("test.servo_alpha", l.servo_alpha, {0.0, 1.0, false, true});
   // The lateral wall must keep up with the dilation after the peak: its radial velocity is
@@ -52,8 +53,10 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   s.pack_emod = cfg.get_double("pack.emod", s.micro.emod, Range::positive());
   s.genesis_for_emod = cfg.get_double("pack.genesis_for_emod", s.micro.emod, Range::positive());
   if (s.pack_emod != s.genesis_for_emod && (s.pack_fric != 0.0 || s.engine.motion.gravity.squaredNorm() != 0.0))
-    throw ConfigError(fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
-                                  "frictionless genesis without gravity (pack.fric = 0, gravity 0)", cfg.source()));
+    throw ConfigError(
+        fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
+                    "frictionless genesis without gravity (pack.fric = 0, gravity 0)",
+                    cfg.source()));
   s.regenesis_factor = cfg.get_double("pack.regenesis_factor", s.regenesis_factor, {1.0, std::nullopt, false});
   s.relax_steps = cfg.get_int("test.relax_steps", s.relax_steps, Range::non_negative());
   s.mass_scale = cfg.get_double("test.mass_scale", 1.0, {1.0, std::nullopt});
@@ -72,9 +75,9 @@ Lab::Lab(RunContext& ctx, const LabSetup& setup) : ctx_(ctx), setup_(setup) {
   es.radius_hint = setup.spec.radius_max;
   engine_ = std::make_unique<Engine>(ctx.comm, es);
   box_ = std::make_unique<Container>(*engine_, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
-  genesis_ = std::make_unique<SpecimenGenesis>(
-      ctx, *engine_, *box_, GenesisSetup{setup.spec, setup.pack, setup.pack_emod, setup.mass_scale},
-      setup.genesis_for_emod);
+  genesis_ = std::make_unique<SpecimenGenesis>(ctx, *engine_, *box_,
+                                               GenesisSetup{setup.spec, setup.pack, setup.pack_emod, setup.mass_scale},
+                                               setup.genesis_for_emod);
 }
 
 LabOutcome Lab::bond(const MicroParams& m) {
@@ -99,9 +102,11 @@ LabOutcome Lab::bond(const MicroParams& m) {
   const GlobalStats g = e.stats();
   out.particles = g.particles;
   out.porosity = box_->measure(e, g.ball_volume).porosity;
-  log::info("specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), locked-in stress {:.3g} kPa, "
-            "dt {:.3e} s", out.particles, out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles),
-            out.locked_in_stress / 1e3, e.dt());
+  log::info(
+      "specimen: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), locked-in stress {:.3g} kPa, "
+      "dt {:.3e} s",
+      out.particles, out.porosity, out.bonds, 2.0 * out.bonds / std::max(1L, out.particles), out.locked_in_stress / 1e3,
+      e.dt());
   return out;
 }
 
@@ -116,12 +121,12 @@ LabOutcome Lab::run(const MicroParams& m, CsvWriter& curves, CsvWriter& cracks, 
   for (std::size_t t = 0; t < conf.size(); ++t) {
     if (t > 0) bonded.load(e);
     const int idx = first_test + static_cast<int>(t);
-    LoadingResult r = run_loading_test(e, *box_, conf[t], setup_.spec.radius_max, setup_.loading, idx,
-                                       curves, cracks);
-    log::info("test {}: sigma3 = {:.3g} MPa: peak {:.4g} MPa at strain {:.4g}, E_t50 {:.4g} GPa, E_s50 {:.4g} GPa, "
-              "nu {:.3f}, cracks {} tension + {} shear, {} steps",
-              idx, r.sigma3 / 1e6, r.elastic.peak / 1e6, r.elastic.peak_strain, r.elastic.e_tangent / 1e9,
-              r.elastic.e_secant / 1e9, r.elastic.poisson, r.cracks_tension, r.cracks_shear, r.steps);
+    LoadingResult r = run_loading_test(e, *box_, conf[t], setup_.spec.radius_max, setup_.loading, idx, curves, cracks);
+    log::info(
+        "test {}: sigma3 = {:.3g} MPa: peak {:.4g} MPa at strain {:.4g}, E_t50 {:.4g} GPa, E_s50 {:.4g} GPa, "
+        "nu {:.3f}, cracks {} tension + {} shear, {} steps",
+        idx, r.sigma3 / 1e6, r.elastic.peak / 1e6, r.elastic.peak_strain, r.elastic.e_tangent / 1e9,
+        r.elastic.e_secant / 1e9, r.elastic.poisson, r.cracks_tension, r.cracks_shear, r.steps);
     s3.push_back(r.sigma3);
     s1.push_back(r.elastic.peak);
     out.tests.push_back(std::move(r));
@@ -136,12 +141,12 @@ std::string pct(double sim, double ref) { return fmt::format("{:+.1f} %", 100.0 
 
 std::string specimen_description(const LabSetup& s, long particles) {
   const double r_mean = 0.5 * (s.spec.radius_min + s.spec.radius_max);
-  return fmt::format("Specimen {:.0f} x {:.0f} mm ({}), {} particles of radii {:.3g}-{:.3g} mm: height / mean radius = "
-                     "{:.0f} (the study's size rule asks L/R >= 125 for size-independent macro-properties; the "
-                     "study's 50 x 100 mm specimen has L/R ~ 150).",
-                     s.pack.size.x() * 1e3, s.pack.size.z() * 1e3,
-                     s.pack.shape == Container::Shape::kCylinder ? "cylinder" : "box", particles,
-                     s.spec.radius_min * 1e3, s.spec.radius_max * 1e3, s.pack.size.z() / r_mean);
+  return fmt::format(
+      "Specimen {:.0f} x {:.0f} mm ({}), {} particles of radii {:.3g}-{:.3g} mm: height / mean radius = "
+      "{:.0f} (the study's size rule asks L/R >= 125 for size-independent macro-properties; the "
+      "study's 50 x 100 mm specimen has L/R ~ 150).",
+      s.pack.size.x() * 1e3, s.pack.size.z() * 1e3, s.pack.shape == Container::Shape::kCylinder ? "cylinder" : "box",
+      particles, s.spec.radius_min * 1e3, s.spec.radius_max * 1e3, s.pack.size.z() / r_mean);
 }
 
 std::string table1_markdown(const LabOutcome& o) {
@@ -155,9 +160,10 @@ std::string table1_markdown(const LabOutcome& o) {
     t1 += fmt::format("| Poisson ratio | - | - | {:.3f} | - |\n", u->elastic.poisson);
   }
   if (o.mc.valid)
-    t1 += fmt::format("| friction angle (deg) | {:.2f} | {:.2f} | {:.2f} | {} |\n| cohesion (MPa) | - | - | {:.2f} | - |\n",
-                      t.friction_angle_deg.lab, t.friction_angle_deg.pfc3d, o.mc.friction_angle_deg,
-                      pct(o.mc.friction_angle_deg, t.friction_angle_deg.lab), o.mc.cohesion / 1e6);
+    t1 += fmt::format(
+        "| friction angle (deg) | {:.2f} | {:.2f} | {:.2f} | {} |\n| cohesion (MPa) | - | - | {:.2f} | - |\n",
+        t.friction_angle_deg.lab, t.friction_angle_deg.pfc3d, o.mc.friction_angle_deg,
+        pct(o.mc.friction_angle_deg, t.friction_angle_deg.lab), o.mc.cohesion / 1e6);
   return t1;
 }
 
@@ -189,7 +195,9 @@ Json lab_summary(const LabOutcome& o, double seconds, int ranks) {
           {"locked_in_stress_Pa", o.locked_in_stress},
           {"tests", tests},
           {"mohr_coulomb",
-           {{"valid", o.mc.valid}, {"cohesion_Pa", o.mc.cohesion}, {"friction_angle_deg", o.mc.friction_angle_deg},
+           {{"valid", o.mc.valid},
+            {"cohesion_Pa", o.mc.cohesion},
+            {"friction_angle_deg", o.mc.friction_angle_deg},
             {"r2", o.mc.r2}}},
           {"wall_seconds", seconds},
           {"ranks", ranks}};

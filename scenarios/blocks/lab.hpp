@@ -12,16 +12,16 @@
 #include "scenarios/blocks/loading_test.hpp"
 #include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/blocks/specimen_genesis.hpp"
-#include "scenarios/scenario.hpp"
 #include "scenarios/blocks/specimen_state.hpp"
+#include "scenarios/scenario.hpp"
 
 namespace rockdem {
 
 struct MicroParams {
-  double emod = 1.2e9;    // linear-part effective modulus E* [Pa]
-  double kratio = 1.0;    // linear-part kn/ks
-  double fric = 0.97;     // ball-ball friction of the bonded material
-  BondParams bond;        // parallel bonds (emod, kratio, strengths, friction angle, theta_b)
+  double emod = 1.2e9;  // linear-part effective modulus E* [Pa]
+  double kratio = 1.0;  // linear-part kn/ks
+  double fric = 0.97;   // ball-ball friction of the bonded material
+  BondParams bond;      // parallel bonds (emod, kratio, strengths, friction angle, theta_b)
 };
 
 struct LabSetup {

@@ -39,8 +39,9 @@ Line least_squares(const std::vector<double>& x, const std::vector<double>& y) {
 ElasticResult analyse_curve(const std::vector<CurvePoint>& c) {
   ElasticResult r;
   if (c.empty()) return r;
-  const auto peak_it = std::max_element(c.begin(), c.end(),
-                                        [](const CurvePoint& a, const CurvePoint& b) { return a.stress_axial < b.stress_axial; });
+  const auto peak_it = std::max_element(c.begin(), c.end(), [](const CurvePoint& a, const CurvePoint& b) {
+    return a.stress_axial < b.stress_axial;
+  });
   r.peak = peak_it->stress_axial;
   r.peak_strain = peak_it->strain_axial;
   const std::size_t ipeak = static_cast<std::size_t>(peak_it - c.begin());

@@ -22,11 +22,11 @@ struct ElasticResult {
 ElasticResult analyse_curve(const std::vector<CurvePoint>& c);
 
 struct MohrCoulombFit {
-  double sigma_c = 0, q = 0;       // intercept [Pa] and slope of sigma1 vs sigma3
-  double friction_angle_deg = 0;   // asin((q-1)/(q+1))
-  double cohesion = 0;             // sigma_c / (2 sqrt q) [Pa]
-  double r2 = 0;                   // coefficient of determination
-  bool valid = false;              // at least two distinct confinements
+  double sigma_c = 0, q = 0;      // intercept [Pa] and slope of sigma1 vs sigma3
+  double friction_angle_deg = 0;  // asin((q-1)/(q+1))
+  double cohesion = 0;            // sigma_c / (2 sqrt q) [Pa]
+  double r2 = 0;                  // coefficient of determination
+  bool valid = false;             // at least two distinct confinements
 };
 
 MohrCoulombFit fit_mohr_coulomb(const std::vector<double>& sigma3, const std::vector<double>& sigma1);

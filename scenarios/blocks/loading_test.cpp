@@ -13,8 +13,19 @@
 namespace rockdem {
 
 std::vector<std::string> curve_columns() {
-  return {"test", "sigma3", "step", "time", "strain_axial", "stress_axial", "strain_radial", "strain_volumetric",
-          "sigma_lateral", "cracks_tension", "cracks_shear", "bonds", "unbalanced_ratio"};
+  return {"test",
+          "sigma3",
+          "step",
+          "time",
+          "strain_axial",
+          "stress_axial",
+          "strain_radial",
+          "strain_volumetric",
+          "sigma_lateral",
+          "cracks_tension",
+          "cracks_shear",
+          "bonds",
+          "unbalanced_ratio"};
 }
 
 std::vector<std::string> crack_columns() {
@@ -25,10 +36,10 @@ void write_breaks(Engine& e, int index, std::optional<double> time, CsvWriter& c
   const ScopedPhase output(e.timers(), Phase::kOutput);
   std::vector<double> mine;
   for (const BondBreak& b : e.take_breaks())
-    mine.insert(mine.end(), {static_cast<double>(index), time.value_or(b.time), static_cast<double>(b.a),
-                             static_cast<double>(b.b), b.point.x(), b.point.y(), b.point.z(), b.normal.x(),
-                             b.normal.y(), b.normal.z(), b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs,
-                             b.radius});
+    mine.insert(mine.end(),
+                {static_cast<double>(index), time.value_or(b.time), static_cast<double>(b.a), static_cast<double>(b.b),
+                 b.point.x(), b.point.y(), b.point.z(), b.normal.x(), b.normal.y(), b.normal.z(),
+                 b.mode == BondStatus::kTension ? 1.0 : 2.0, b.fn, b.fs, b.radius});
   const std::vector<double> all = gather_to_root(e.comm(), mine);
   const std::size_t w = crack_columns().size();
   for (std::size_t k = 0; k + w <= all.size(); k += w)
@@ -103,8 +114,8 @@ long servo_all(Engine& e, const Container& box, const ServoParams& sp, double to
 
 }  // namespace
 
-LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
-                               const LoadingSettings& ls, int test_index, CsvWriter& curve, CsvWriter& cracks) {
+LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax, const LoadingSettings& ls,
+                               int test_index, CsvWriter& curve, CsvWriter& cracks) {
   LoadingResult res;
   res.sigma3 = sigma3;
   e.take_breaks();
@@ -120,9 +131,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   res.start_stress = c0.max_abs_stress();
   const double start_target = sigma3 > 0.0 ? sigma3 : ls.seating_stress;
   if (res.start_stress > std::max(ls.release_limit, 2.0 * sigma3)) {
-    log::warn("test {}: the walls carry up to {:.4g} MPa before the test (> test.release_limit {:.3g} MPa; heating "
-              "between fixed walls locks stress in): servoing them down to {:.3g} MPa first",
-              test_index, res.start_stress / 1e6, ls.release_limit / 1e6, start_target / 1e6);
+    log::warn(
+        "test {}: the walls carry up to {:.4g} MPa before the test (> test.release_limit {:.3g} MPa; heating "
+        "between fixed walls locks stress in): servoing them down to {:.3g} MPa first",
+        test_index, res.start_stress / 1e6, ls.release_limit / 1e6, start_target / 1e6);
     res.unload_steps = servo_all(e, box, {start_target, ls.servo_alpha, ls.unload_vmax},
                                  std::max(ls.confine_tol * start_target, 0.1 * ls.seating_stress), ls.unload_steps_max,
                                  res.unload_converged);
@@ -132,9 +144,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     log::info("test {}: unloaded to {:.4g} MPa in {} steps, recovering strain {:.4g} axial, {:.4g} lateral", test_index,
               c1.max_abs_stress() / 1e6, res.unload_steps, res.unload_strain_axial, res.unload_strain_lateral);
     if (!res.unload_converged)
-      log::warn("test {}: the unloading did not reach {:.3g} MPa within test.unload_steps_max = {} steps ({:.4g} MPa "
-                "left): the test starts from a loaded specimen", test_index, start_target / 1e6, ls.unload_steps_max,
-                c1.max_abs_stress() / 1e6);
+      log::warn(
+          "test {}: the unloading did not reach {:.3g} MPa within test.unload_steps_max = {} steps ({:.4g} MPa "
+          "left): the test starts from a loaded specimen",
+          test_index, start_target / 1e6, ls.unload_steps_max, c1.max_abs_stress() / 1e6);
   }
 
   // 1. Confinement: isotropic servo to sigma3, or remove the lateral wall for UCS (after
@@ -143,9 +156,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     bool ok = false;
     servo_all(e, box, lateral, ls.confine_tol * sigma3, ls.confine_steps_max, ok);
     if (!ok)
-      log::warn("test {}: the servo did not bring the walls within {:.1f} % of sigma3 = {:.3g} MPa in "
-                "test.confine_steps_max = {} steps", test_index, 100.0 * ls.confine_tol, sigma3 / 1e6,
-                ls.confine_steps_max);
+      log::warn(
+          "test {}: the servo did not bring the walls within {:.1f} % of sigma3 = {:.3g} MPa in "
+          "test.confine_steps_max = {} steps",
+          test_index, 100.0 * ls.confine_tol, sigma3 / 1e6, ls.confine_steps_max);
   }
   c0 = box.measure(e, 1.0);  // the dimensions the strains refer to (before the mantle goes, for UCS)
   if (sigma3 <= 0.0) box.remove_lateral(e);
@@ -180,7 +194,8 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     e.step();
     const ContainerState cs = box.measure(e, 1.0);
     if (sigma3 > 0.0) {
-      if (k > 100) res.confinement_error = std::max(res.confinement_error, std::abs(cs.sigma_lateral - sigma3) / sigma3);
+      if (k > 100)
+        res.confinement_error = std::max(res.confinement_error, std::abs(cs.sigma_lateral - sigma3) / sigma3);
     }
     if (k % ls.record_every != 0) continue;
     const GlobalStats g = e.stats();
@@ -205,7 +220,8 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     ratios.push_back(g.unbalanced_ratio());
     if (peak > 2.0 * first_stress && sa < 0.95 * peak) past_peak = true;
     progress.update(e.step_index() - start, e.time(),
-                    fmt::format("strain {:.3e} stress {:.4g} MPa peak {:.4g} MPa cracks {}+{}", ea, sa / 1e6, peak / 1e6, ct, csh));
+                    fmt::format("strain {:.3e} stress {:.4g} MPa peak {:.4g} MPa cracks {}+{}", ea, sa / 1e6,
+                                peak / 1e6, ct, csh));
     res.cracks_tension = ct;
     res.cracks_shear = csh;
     if ((past_peak && sa < ls.post_peak_fraction * peak) || ea > ls.max_strain) break;
@@ -215,9 +231,10 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
   res.steps = e.step_index() - start;
   res.peak_found = past_peak;
   if (!res.peak_found)
-    log::warn("test {}: no peak: the axial stress never rose to twice its first reading ({:.4g} MPa) and then fell "
-              "below 95 % of its largest value; the reported peak {:.4g} MPa is not a strength", test_index,
-              first_stress / 1e6, peak / 1e6);
+    log::warn(
+        "test {}: no peak: the axial stress never rose to twice its first reading ({:.4g} MPa) and then fell "
+        "below 95 % of its largest value; the reported peak {:.4g} MPa is not a strength",
+        test_index, first_stress / 1e6, peak / 1e6);
   res.elastic = analyse_curve(res.curve);
   // Quasi-static measure: the median ratio over the pre-peak points below 90 % of the peak
   // (the cracking just before the peak is dynamic in any loading rate).
@@ -229,12 +246,15 @@ LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, d
     res.mean_ratio = pre[pre.size() / 2];
   }
   if (sigma3 > 0.0 && res.confinement_error_peak > 0.01)
-    log::warn("test {}: the lateral servo held sigma3 = {:.3g} MPa only within {:.1f} % up to the peak (> 1 %): raise "
-              "test.servo_vmax (now {:.3g} m/s)", test_index, sigma3 / 1e6, 100.0 * res.confinement_error_peak,
-              ls.servo_vmax);
+    log::warn(
+        "test {}: the lateral servo held sigma3 = {:.3g} MPa only within {:.1f} % up to the peak (> 1 %): raise "
+        "test.servo_vmax (now {:.3g} m/s)",
+        test_index, sigma3 / 1e6, 100.0 * res.confinement_error_peak, ls.servo_vmax);
   if (res.mean_ratio > ls.ratio_warn)
-    log::warn("test {}: median unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
-              "quasi-static; lower test.platen_velocity", test_index, res.mean_ratio, ls.ratio_warn);
+    log::warn(
+        "test {}: median unbalanced-force ratio before the peak is {:.3g} (> {:.3g}): the loading is not "
+        "quasi-static; lower test.platen_velocity",
+        test_index, res.mean_ratio, ls.ratio_warn);
   return res;
 }
 

@@ -20,19 +20,19 @@ struct LoadingSettings {
   double post_peak_fraction = 0.8;  // stop when stress < fraction * peak after the peak
   double max_strain = 0.02;
   double servo_alpha = 0.5, servo_vmax = 0.05;
-  double confine_tol = 0.01;        // relative, before axial loading starts
+  double confine_tol = 0.01;  // relative, before axial loading starts
   long confine_steps_max = 20000;
   // A specimen that starts the test carrying more than release_limit on its walls (after
   // heating between fixed walls, say) is first servoed down quasi-statically: to sigma3
   // (triaxial) or to seating_stress before the lateral wall is removed (UCS). Releasing
   // 200 MPa of locked-in stress at once shatters it (bonds 7829 -> 3719 in 100 steps).
-  double seating_stress = 1.0e5;    // [Pa] (pack.stress)
-  double release_limit = 1.0e6;     // [Pa]
-  double unload_vmax = 0.01;        // [m/s] the unloading servo's speed cap (the platen speed)
+  double seating_stress = 1.0e5;  // [Pa] (pack.stress)
+  double release_limit = 1.0e6;   // [Pa]
+  double unload_vmax = 0.01;      // [m/s] the unloading servo's speed cap (the platen speed)
   long unload_steps_max = 500000;
   long record_every = 50;
   long max_steps = 2'000'000;
-  double ratio_warn = 0.02;         // warn if the median unbalanced ratio before the peak exceeds it
+  double ratio_warn = 0.02;  // warn if the median unbalanced ratio before the peak exceeds it
   double progress_seconds = 10.0;
 };
 
@@ -45,19 +45,19 @@ struct LoadingResult {
   double confinement_error = 0;               // max |sigma_lateral - sigma3| / sigma3 while loading
   double confinement_error_peak = 0;          // the same up to the peak (what the peak felt)
   long steps = 0;
-  double start_stress = 0;    // largest wall stress when the test began [Pa]
-  long unload_steps = 0;      // servo steps spent unloading a specimen above release_limit
-  bool unload_converged = true;            // the unloading reached its target stress
-  double unload_strain_axial = 0;          // strain the specimen recovered while unloading
-  double unload_strain_lateral = 0;        //   (expansion positive): alpha dT after fixed-wall heating
-  long broken_before_loading = 0;          // bonds broken unloading and confining (not in cracks_*)
-  bool peak_found = false;    // the stress fell below 95 % of a peak: the peak is a strength
+  double start_stress = 0;           // largest wall stress when the test began [Pa]
+  long unload_steps = 0;             // servo steps spent unloading a specimen above release_limit
+  bool unload_converged = true;      // the unloading reached its target stress
+  double unload_strain_axial = 0;    // strain the specimen recovered while unloading
+  double unload_strain_lateral = 0;  //   (expansion positive): alpha dT after fixed-wall heating
+  long broken_before_loading = 0;    // bonds broken unloading and confining (not in cracks_*)
+  bool peak_found = false;           // the stress fell below 95 % of a peak: the peak is a strength
 };
 
 // Runs one test on the specimen currently in the engine; writes curve rows to `curve`
 // (header from curve_columns()) and bond breaks to `cracks` (crack_columns()).
-LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax,
-                               const LoadingSettings& ls, int test_index, CsvWriter& curve, CsvWriter& cracks);
+LoadingResult run_loading_test(Engine& e, const Container& box, double sigma3, double rmax, const LoadingSettings& ls,
+                               int test_index, CsvWriter& curve, CsvWriter& cracks);
 
 std::vector<std::string> curve_columns();
 std::vector<std::string> crack_columns();

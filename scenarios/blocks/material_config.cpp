@@ -28,8 +28,10 @@ BondParams read_bond_params(Config& cfg, std::uint64_t seed) {
   // Below 1: a gap as wide as the two balls is no contact any more.
   b.gap_ratio = cfg.get_double("bond.install_gap_ratio", 0.0, {0.0, 1.0, true, false});
   if (b.gap > 0.0 && b.gap_ratio > 0.0)
-    throw ConfigError(fmt::format("{}: key 'bond.install_gap_ratio' = {}: give either it or bond.install_gap = {}, "
-                                  "not both", cfg.source(), b.gap_ratio, b.gap));
+    throw ConfigError(
+        fmt::format("{}: key 'bond.install_gap_ratio' = {}: give either it or bond.install_gap = {}, "
+                    "not both",
+                    cfg.source(), b.gap_ratio, b.gap));
   b.seed = seed;
   return b;
 }

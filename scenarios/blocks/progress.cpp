@@ -20,11 +20,12 @@ void Progress::update(long done, double sim_time, const std::string& extra) {
   std::string eta = "?";
   if (total_ > 0 && rate > 0) {
     const double s = (total_ - done) / rate;
-    eta = s > 3600 ? fmt::format("{:.1f} h", s / 3600) : s > 60 ? fmt::format("{:.1f} min", s / 60)
-                                                                 : fmt::format("{:.0f} s", s);
+    eta = s > 3600 ? fmt::format("{:.1f} h", s / 3600)
+          : s > 60 ? fmt::format("{:.1f} min", s / 60)
+                   : fmt::format("{:.0f} s", s);
   }
-  log::info("[{}] step {:>9} / {}  t = {:.4e} s  {:.0f} steps/s  ETA {}  {}", label_, done, total_, sim_time, rate,
-            eta, extra);
+  log::info("[{}] step {:>9} / {}  t = {:.4e} s  {:.0f} steps/s  ETA {}  {}", label_, done, total_, sim_time, rate, eta,
+            extra);
 }
 
 }  // namespace rockdem

@@ -39,8 +39,8 @@ void ScenarioRun::plot(std::string_view script, std::string_view picture) const 
     return;
   }
   // Debian's interpreter, where python3-matplotlib installs (a python first on PATH may lack it).
-  const std::string cmd =
-      fmt::format("/usr/bin/python3 \"{}\" \"{}\" > /dev/null 2>&1", path->string(), out().string());
+  const std::string cmd = fmt::format("/usr/bin/python3 \"{}\" \"{}\" > /dev/null 2>&1", path->string(),
+                                      out().string());
   if (std::system(cmd.c_str()) == 0)
     log::info("plot: {}", (out() / picture).string());
   else

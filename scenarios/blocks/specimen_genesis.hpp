@@ -23,8 +23,8 @@ namespace rockdem {
 struct GenesisSetup {
   ParticleSpec spec;
   PackSettings pack;
-  double pack_emod = 0;    // genesis modulus E_g [Pa]
-  double mass_scale = 1;   // quasi-static density scaling applied to the packed specimen
+  double pack_emod = 0;   // genesis modulus E_g [Pa]
+  double mass_scale = 1;  // quasi-static density scaling applied to the packed specimen
 };
 
 class SpecimenGenesis {
@@ -41,7 +41,7 @@ class SpecimenGenesis {
   // contact modulus `emod` (pack.stress for the modulus the packing was made for).
   double locked_in_stress(double emod) const { return g_.pack.stress * emod / packed_for_emod_; }
   double packed_for_emod() const { return packed_for_emod_; }
-  int count() const { return count_; }     // geneses run so far
+  int count() const { return count_; }  // geneses run so far
   double elapsed() const { return rec_->elapsed(); }
 
  private:

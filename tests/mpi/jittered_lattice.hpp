@@ -22,10 +22,10 @@ void for_each_lattice_site(const rockdem::Comm& c, int n, double a, Add&& add, s
       for (int i = 0; i < n; ++i, ++g) {
         if (g % c.size != c.rank) continue;
         const auto u = static_cast<std::uint64_t>(g);
-        const Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                       0.05 * a *
-                           Vec3(rng::uniform(stream, u, 1) - 0.5, rng::uniform(stream, u, 2) - 0.5,
-                                rng::uniform(stream, u, 3) - 0.5);
+        const Vec3 x = a * Vec3(i + 0.5, j + 0.5, k + 0.5) + 0.05 * a *
+                                                                 Vec3(rng::uniform(stream, u, 1) - 0.5,
+                                                                      rng::uniform(stream, u, 2) - 0.5,
+                                                                      rng::uniform(stream, u, 3) - 0.5);
         const double r = 0.5 * a * (0.96 + 0.1 * rng::uniform(stream, u, 4));
         add(g, x, r, k);
       }

@@ -76,7 +76,8 @@ std::vector<Rec> gather_bonds(const Engine& e) {
     for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) {
       if (pl.bond.empty() || pl.bond[k] < 0) continue;
       const BondState& b = pl.bonds[pl.bond[k]];
-      const Rec r = {static_cast<double>(p.gid[i]), static_cast<double>(p.gid[pl.j[k]]), b.ten, b.coh, b.radius, b.kn, b.ks};
+      const Rec r = {
+          static_cast<double>(p.gid[i]), static_cast<double>(p.gid[pl.j[k]]), b.ten, b.coh, b.radius, b.kn, b.ks};
       mine.insert(mine.end(), r.begin(), r.end());
     }
   int n = static_cast<int>(mine.size());
@@ -90,7 +91,8 @@ std::vector<Rec> gather_bonds(const Engine& e) {
   MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, c.comm);
   std::vector<Rec> out(all.size() / 7);
   for (std::size_t q = 0; q < out.size(); ++q) std::copy_n(all.begin() + 7 * q, 7, out[q].begin());
-  std::sort(out.begin(), out.end(), [](const Rec& x, const Rec& y) { return std::tie(x[0], x[1]) < std::tie(y[0], y[1]); });
+  std::sort(out.begin(), out.end(),
+            [](const Rec& x, const Rec& y) { return std::tie(x[0], x[1]) < std::tie(y[0], y[1]); });
   return out;
 }
 
@@ -155,8 +157,7 @@ void expected_strength(const BondParams& p, double mean, double& mu, double& sd)
 
 }  // namespace
 
-TEST_CASE("bonds and their strengths are identical on 1 rank and on all ranks, and survive migration",
-          "[mpi][bond]") {
+TEST_CASE("bonds and their strengths are identical on 1 rank and on all ranks, and survive migration", "[mpi][bond]") {
   const Comm w = Comm::world();
   const BondParams bp = study_params();
   std::map<int, std::vector<Rec>> sets, after_move;
@@ -222,7 +223,8 @@ TEST_CASE("bonds survive an explicit Engine::repartition() between steps", "[mpi
   e.step();
   for (int round = 0; round < 2; ++round) {
     // Move the particles so that the new METIS partition differs, then repartition.
-    for (std::size_t i = 0; i < e.particles().n_owned; ++i) e.particles().x[i].x() += 0.3 * kNSide * kSpacing * (round ? -1 : 1);
+    for (std::size_t i = 0; i < e.particles().n_owned; ++i)
+      e.particles().x[i].x() += 0.3 * kNSide * kSpacing * (round ? -1 : 1);
     e.request_rebuild();
     e.step();
     e.repartition();
@@ -265,8 +267,7 @@ TEST_CASE("bonded fraction theta_b and strength statistics on a packing", "[mpi]
   }
 }
 
-TEST_CASE("strength draws: truncated Gaussian, independent or correlated, on a large synthetic sample",
-          "[mpi][bond]") {
+TEST_CASE("strength draws: truncated Gaussian, independent or correlated, on a large synthetic sample", "[mpi][bond]") {
   // 2e5 synthetic pairs: standard errors ~0.1 % of the mean, so the +1.0 % shift of the mean
   // caused by the truncation at 1e-3 x mean (R_sd = 0.42: 0.87 % of the Gaussian lies below)
   // is resolved (~8 standard errors) and checked.

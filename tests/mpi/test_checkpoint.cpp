@@ -128,8 +128,8 @@ std::vector<double> gather_state(const Engine& e) {
     std::vector<std::array<double, 5>> ent;
     for (std::uint32_t k = h.offset[i]; k < h.offset[i + 1]; ++k) {
       const auto& en = h.entries[k];
-      ent.push_back({std::bit_cast<double>(en.partner), en.state.fs.x(), en.state.fs.y(), en.state.fs.z(),
-                     en.state.fn});
+      ent.push_back(
+          {std::bit_cast<double>(en.partner), en.state.fs.x(), en.state.fs.y(), en.state.fs.z(), en.state.fn});
     }
     std::sort(ent.begin(), ent.end(), [](const auto& x, const auto& y) {
       return std::bit_cast<GlobalId>(x[0]) < std::bit_cast<GlobalId>(y[0]);
@@ -140,9 +140,8 @@ std::vector<double> gather_state(const Engine& e) {
     if (h.bond_offset.size() == h.offset.size())
       for (std::uint32_t k = h.bond_offset[i]; k < h.bond_offset[i + 1]; ++k) {
         const BondState& b = h.bonds[k].state;
-        bonds.push_back({std::bit_cast<double>(h.bonds[k].partner), b.fs.x(), b.fs.y(), b.fs.z(), b.mt, b.mb.x(), b.mb.y(),
-                         b.mb.z(), b.fn, b.radius, b.kn, b.ks, b.ten, b.coh,
-                         static_cast<double>(b.status)});
+        bonds.push_back({std::bit_cast<double>(h.bonds[k].partner), b.fs.x(), b.fs.y(), b.fs.z(), b.mt, b.mb.x(),
+                         b.mb.y(), b.mb.z(), b.fn, b.radius, b.kn, b.ks, b.ten, b.coh, static_cast<double>(b.status)});
       }
     std::sort(bonds.begin(), bonds.end(), [](const auto& x, const auto& y) {
       return std::bit_cast<GlobalId>(x[0]) < std::bit_cast<GlobalId>(y[0]);
@@ -168,9 +167,8 @@ std::vector<double> gather_state(const Engine& e) {
     by_gid.emplace_back(all.begin() + static_cast<long>(q) + 1, all.begin() + static_cast<long>(q + 1 + len));
     q += 1 + len;
   }
-  std::sort(by_gid.begin(), by_gid.end(), [](const auto& x, const auto& y) {
-    return std::bit_cast<GlobalId>(x[0]) < std::bit_cast<GlobalId>(y[0]);
-  });
+  std::sort(by_gid.begin(), by_gid.end(),
+            [](const auto& x, const auto& y) { return std::bit_cast<GlobalId>(x[0]) < std::bit_cast<GlobalId>(y[0]); });
   std::vector<double> flat;
   for (const auto& r : by_gid) flat.insert(flat.end(), r.begin(), r.end());
   return flat;
@@ -300,8 +298,7 @@ TEST_CASE("a restart on the same rank count continues bit for bit", "[mpi][check
   CHECK(ma.bonds == mb.bonds);
 }
 
-TEST_CASE("a restart on another rank count has the same particles and agrees macroscopically",
-          "[mpi][checkpoint]") {
+TEST_CASE("a restart on another rank count has the same particles and agrees macroscopically", "[mpi][checkpoint]") {
   const Comm w = Comm::world();
   if (w.size == 1) return;  // needs two rank counts
   TempDir dir("ckpt_ranks");
@@ -433,7 +430,8 @@ TEST_CASE("damaged, foreign and mismatched checkpoints are refused with the file
   INFO(e_flip);
   CHECK_THAT(e_flip, Contains(flipped) && Contains("checksum mismatch in /particles/position"));
   CHECK_THAT(e_info_flip, Contains("checksum mismatch in /particles/position"));
-  CHECK_THAT(e_layout, Contains(layout) && Contains("layout version 999") && Contains(fmt::format("reads layout version {}", kCheckpointLayoutVersion)));
+  CHECK_THAT(e_layout, Contains(layout) && Contains("layout version 999") &&
+                           Contains(fmt::format("reads layout version {}", kCheckpointLayoutVersion)));
   CHECK_THAT(e_foreign, Contains(foreign) && Contains("not a rockdem checkpoint"));
   CHECK_THAT(e_missing, Contains(missing) && Contains("no such file"));
   CHECK(wrong == 0);
@@ -441,8 +439,7 @@ TEST_CASE("damaged, foreign and mismatched checkpoints are refused with the file
   INFO("refused " << refused << ", harmless " << harmless);
 }
 
-TEST_CASE("a restart refuses a conflicting configuration and accepts the documented overrides",
-          "[mpi][checkpoint]") {
+TEST_CASE("a restart refuses a conflicting configuration and accepts the documented overrides", "[mpi][checkpoint]") {
   const std::string saved =
       "[run]\nscenario = \"pack\"\noutput = \"out/a\"\nseed = 1\n[contact]\nfric = 0.5\n[pack]\n"
       "servo_steps_max = 100\nstress = 1e5\n[output]\nevery = 100\n[checkpoint]\nevery_steps = 10\n";
@@ -473,8 +470,7 @@ TEST_CASE("a restart refuses a conflicting configuration and accepts the documen
   CHECK_FALSE(restart_key_overridable("pack.stage_steps"));
 }
 
-TEST_CASE("a signal to one rank stops every rank at the same step with a loadable checkpoint",
-          "[mpi][checkpoint]") {
+TEST_CASE("a signal to one rank stops every rank at the same step with a loadable checkpoint", "[mpi][checkpoint]") {
   const Comm w = Comm::world();
   TempDir dir("ckpt_signal");
   CheckpointSettings s;

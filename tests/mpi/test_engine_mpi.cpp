@@ -56,8 +56,8 @@ void fill_lattice(Engine& e, int n_side, double a) {
       [&](long g, const Vec3& x, double r, int) {
         const auto u = static_cast<std::uint64_t>(g);
         const std::size_t idx = e.particles().add_owned(g, x, r, 2650.0);
-        e.particles().v[idx] =
-            0.01 * Vec3(rng::uniform(3, u, 5) - 0.5, rng::uniform(3, u, 6) - 0.5, rng::uniform(3, u, 7) - 0.5);
+        e.particles().v[idx] = 0.01 * Vec3(rng::uniform(3, u, 5) - 0.5, rng::uniform(3, u, 6) - 0.5,
+                                           rng::uniform(3, u, 7) - 0.5);
       },
       3);
 }
@@ -102,7 +102,8 @@ TEST_CASE("every global id is owned exactly once after migration and repartition
   const auto& p = e.particles();
   std::vector<long> owned(p.gid.begin(), p.gid.begin() + static_cast<long>(p.n_owned));
   std::sort(owned.begin(), owned.end());
-  for (std::size_t g = p.n_owned; g < p.size(); ++g) CHECK_FALSE(std::binary_search(owned.begin(), owned.end(), p.gid[g]));
+  for (std::size_t g = p.n_owned; g < p.size(); ++g)
+    CHECK_FALSE(std::binary_search(owned.begin(), owned.end(), p.gid[g]));
 }
 
 TEST_CASE("a dense packing evolves the same on 1 rank and on all ranks", "[mpi][engine]") {

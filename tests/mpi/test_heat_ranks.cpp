@@ -168,7 +168,8 @@ TEST_CASE("thermal strains and the relaxation after them agree on 1 and several 
   if (w.root() && ranks.size() > 1) {
     const int k = ranks.back();
     CHECK(max_abs_diff(radii[1], radii[k]) < 1e-15);  // ~1e-12 relative of 0.65 mm
-    INFO("position difference " << max_abs_diff(xs[1], xs[k]) << " radius difference " << max_abs_diff(radii[1], radii[k]));
+    INFO("position difference " << max_abs_diff(xs[1], xs[k]) << " radius difference "
+                                << max_abs_diff(radii[1], radii[k]));
     // Contact forces summed in another order: round-off only.
     CHECK(max_abs_diff(xs[1], xs[k]) < 1e-14);
     CHECK(bonds[1] == bonds[k]);

@@ -58,7 +58,8 @@ TEST_CASE("packing porosity and coordination agree on 1 rank and on all ranks", 
   const Comm w = Comm::world();
   long pid = static_cast<long>(getpid());
   MPI_Bcast(&pid, 1, MPI_LONG, 0, w.comm);
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("rockdem_pack_ranks_" + std::to_string(pid));
+  const std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                    ("rockdem_pack_ranks_" + std::to_string(pid));
   if (w.root()) std::filesystem::create_directories(out);
   w.barrier();
   std::map<int, Macro> res;

@@ -56,9 +56,8 @@ TEST_CASE("a failure on one rank is thrown on every rank, naming it", "[agreemen
 
 TEST_CASE("failures on several ranks give the lowest rank's message everywhere", "[agreement]") {
   const Comm c = Comm::world();
-  const std::string got = outcome([&] {
-    run_agreed<TestError>(c, [&] { throw std::runtime_error(fmt::format("bad block {}", c.rank)); });
-  });
+  const std::string got = outcome(
+      [&] { run_agreed<TestError>(c, [&] { throw std::runtime_error(fmt::format("bad block {}", c.rank)); }); });
   std::string want = "bad block 0";
   if (c.size == 2) want += " (on rank 0 and 1 other rank)";
   if (c.size > 2) want += fmt::format(" (on rank 0 and {} other ranks)", c.size - 1);
@@ -80,8 +79,8 @@ TEST_CASE("run_agreed_on_root runs the work on rank 0 only and agrees on its fai
   int ran = 0;
   const std::string ok = outcome([&] { run_agreed_on_root<TestError>(c, [&] { ++ran; }); });
   const long runs = c.sum(static_cast<long>(ran));
-  const std::string failed =
-      outcome([&] { run_agreed_on_root<TestError>(c, [&] { throw std::runtime_error("no folder"); }); });
+  const std::string failed = outcome(
+      [&] { run_agreed_on_root<TestError>(c, [&] { throw std::runtime_error("no folder"); }); });
   CHECK(ok == "none");
   CHECK(runs == 1);
   CHECK(failed == (c.size == 1 ? std::string("no folder") : std::string("no folder (on rank 0)")));

@@ -80,9 +80,9 @@ struct Chain {
 };
 
 struct Result {
-  std::vector<double> y;        // simulated deflections
-  std::vector<double> shear;    // |Fs| of bond e
-  std::vector<double> moment;   // |Mb| of bond e
+  std::vector<double> y;       // simulated deflections
+  std::vector<double> shear;   // |Fs| of bond e
+  std::vector<double> moment;  // |Mb| of bond e
   Vec3 support_force, support_torque;
   long steps = 0;
 };
@@ -104,7 +104,8 @@ Result simulate(const Chain& c) {
   Engine e(Comm::world(), s);
   auto& p = e.particles();
   for (int k = 0; k < c.n; ++k) {
-    const std::size_t i = p.add_owned(k, Vec3(k * c.L(), 0, 0), c.r, c.rho * (k == c.n - 1 ? c.tip_density_factor : 1.0));
+    const std::size_t i = p.add_owned(k, Vec3(k * c.L(), 0, 0), c.r,
+                                      c.rho * (k == c.n - 1 ? c.tip_density_factor : 1.0));
     if (k == 0) p.flags[i] = kFixedVelocity;
   }
   e.initialize();
@@ -214,8 +215,7 @@ void check_chain(const Chain& c) {
 
 }  // namespace
 
-TEST_CASE("bonded cantilever chain under self-weight: discrete and Timoshenko beam deflection",
-          "[bond][cantilever]") {
+TEST_CASE("bonded cantilever chain under self-weight: discrete and Timoshenko beam deflection", "[bond][cantilever]") {
   Chain c;
   check_chain(c);
 }

@@ -144,7 +144,7 @@ Outcome run_lattice(bool confined) {
   bp.mode = ThetaMode::kRadiusMultiplier;
   bp.theta = 1.0;
   bp.gap = 0.0;
-  const long n_pairs = 3L * n_side * n_side * (n_side - 1);  // 144 axis neighbours
+  const long n_pairs = 3L * n_side * n_side * (n_side - 1);        // 144 axis neighbours
   REQUIRE(e.pairs().size() == static_cast<std::size_t>(n_pairs));  // diagonals are 2.8 R apart
   REQUIRE(e.install_bonds(bp) == n_pairs);
   if (confined) REQUIRE(e.wall_pairs().size() == static_cast<std::size_t>(6 * n_side * n_side));
@@ -230,7 +230,8 @@ TEST_CASE("undamped bonded lattice between rigid walls conserves kinetic + bond 
           "[bond][energy]") {
   const Outcome o = run_lattice(true);
   INFO("dt " << o.dt << ", E_vib " << o.e_vib << ", max|dQ|/E_vib " << o.max_dq / o.e_vib << ", max(E-Q)/E_vib "
-             << o.max_excess / o.e_vib << ", window drift " << o.drift / o.e_vib << ", ratchet " << o.ratchet / o.e_vib);
+             << o.max_excess / o.e_vib << ", window drift " << o.drift / o.e_vib << ", ratchet "
+             << o.ratchet / o.e_vib);
   REQUIRE(o.pr.all_closed);
   REQUIRE(o.pr.no_slip);
   REQUIRE(o.pr.all_bonded);
@@ -260,7 +261,8 @@ TEST_CASE("undamped self-stressed bonded lattice conserves energy", "[bond][ener
   // order, or carry the bond normal force in total form, Fn = -kn_b A (d - d_install).
   const Outcome o = run_lattice(false);
   INFO("dt " << o.dt << ", E_vib " << o.e_vib << ", max|dQ|/E_vib " << o.max_dq / o.e_vib << ", max(E-Q)/E_vib "
-             << o.max_excess / o.e_vib << ", window drift " << o.drift / o.e_vib << ", ratchet " << o.ratchet / o.e_vib);
+             << o.max_excess / o.e_vib << ", window drift " << o.drift / o.e_vib << ", ratchet "
+             << o.ratchet / o.e_vib);
   REQUIRE(o.pr.all_closed);
   REQUIRE(o.pr.no_slip);
   REQUIRE(o.pr.all_bonded);

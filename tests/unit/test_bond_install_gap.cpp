@@ -60,9 +60,9 @@ TEST_CASE("the relative install gap bonds pairs within ratio (R1 + R2), the abso
   const double ra = 0.5e-3, rb = 0.8e-3, ratio = 0.05;
   const double wide = ratio * (ra + rb), narrow = ratio * (ra + ra);  // 65 and 50 um
   const ParticleStore p = pairs_on_a_line({
-      {ra, rb, wide * (1.0 - 1e-6)},  // (0, 1): just inside its limit
-      {ra, rb, wide * (1.0 + 1e-6)},  // (2, 3): just outside
-      {ra, rb, -1e-6},                // (4, 5): touching
+      {ra, rb, wide * (1.0 - 1e-6)},    // (0, 1): just inside its limit
+      {ra, rb, wide * (1.0 + 1e-6)},    // (2, 3): just outside
+      {ra, rb, -1e-6},                  // (4, 5): touching
       {ra, ra, 0.5 * (wide + narrow)},  // (6, 7): 57.5 um, inside (0, 1)'s limit, outside its own
       {ra, ra, narrow * (1.0 - 1e-6)},  // (8, 9): just inside its smaller limit
   });

@@ -179,8 +179,7 @@ TEST_CASE("bonded pair in axial extension: Fn = -kn_b A (d - d0), kn_b = E_b/(R1
   }
 }
 
-TEST_CASE("bond breaks in tension when -Fn/A reaches sigma_c, and carries nothing afterwards",
-          "[bond][pbond][break]") {
+TEST_CASE("bond breaks in tension when -Fn/A reaches sigma_c, and carries nothing afterwards", "[bond][pbond][break]") {
   const double r = 1.0e-3, Eb = 1.0e9, dt = 1e-7, v = 0.0213, ten = 1.0e6, coh = 1.0e7;
   EngineSettings s = rig_settings(dt);
   Rig rig = make_rig(s, rig_bond(Eb, 1.0, ten, coh), r, r);
@@ -237,8 +236,9 @@ TEST_CASE("bond breaks in tension when -Fn/A reaches sigma_c, and carries nothin
   CHECK(rig.e->take_breaks().empty());
 }
 
-TEST_CASE("pure bending: Mb = kn_b I theta; tensile break at beta kn_b theta Rb = sigma_c; beta = 0.5 doubles the angle",
-          "[bond][pbond][break]") {
+TEST_CASE(
+    "pure bending: Mb = kn_b I theta; tensile break at beta kn_b theta Rb = sigma_c; beta = 0.5 doubles the angle",
+    "[bond][pbond][break]") {
   const double r = 1.0e-3, Eb = 1.0e9, dt = 1e-7, ten = 1.0e6, coh = 1.0e7, w = 5.13;
   const double knb = Eb / (2 * r), I = 0.25 * kPi * r * r * r * r;
   const double dth = 2 * w * dt;  // relative rotation per step
@@ -404,8 +404,8 @@ TEST_CASE("bond_check decides as bond_stresses compared with the strengths", "[b
     const double A = b.area(), R = b.radius;
     const double beta = (k % 3) * 0.5, strength = (k / 3) % 3 == 0 ? 0.0 : ((k / 3) % 3 == 1 ? 0.6 : 1.0);
     const double tphi = std::tan((30.0 + 45.0 * std::abs(u(rng))) * std::numbers::pi / 180.0);
-    b.fn = 2.0 * u(rng) * b.ten * A;                                        // -2..2 sigma_c A
-    b.fs = Vec3(u(rng), u(rng), 0.0) * (0.6 * b.coh * A);                  // |tau| ~ 0.5 c
+    b.fn = 2.0 * u(rng) * b.ten * A;                       // -2..2 sigma_c A
+    b.fs = Vec3(u(rng), u(rng), 0.0) * (0.6 * b.coh * A);  // |tau| ~ 0.5 c
     b.mb = Vec3(u(rng), 0.0, u(rng)) * (0.3 * b.ten * A * R / std::max(beta, 0.5));
     b.mt = u(rng) * 0.3 * b.coh * A * R / std::max(beta, 0.5);
     const BondStresses st = bond_stresses(b, beta, tphi, strength);
@@ -415,7 +415,7 @@ TEST_CASE("bond_check decides as bond_stresses compared with the strengths", "[b
       ++ties;
       continue;
     }
-    const BondStatus want = st.sigma >= ten ? BondStatus::kTension
+    const BondStatus want = st.sigma >= ten      ? BondStatus::kTension
                             : st.tau >= st.tau_c ? BondStatus::kShear
                                                  : BondStatus::kIntact;
     const BondStatus got = bond_check(b, beta, tphi, strength);
@@ -433,8 +433,7 @@ TEST_CASE("bond_check decides as bond_stresses compared with the strengths", "[b
   CHECK(n_intact > 1000);
 }
 
-TEST_CASE("bond shear strength is capped at c - sigma_c tan(phi) when sigma_n exceeds sigma_c",
-          "[bond][pbond]") {
+TEST_CASE("bond shear strength is capped at c - sigma_c tan(phi) when sigma_n exceeds sigma_c", "[bond][pbond]") {
   // bond_stresses() directly (the cap can never decide a break inside update_bond: sigma_n >
   // sigma_c implies sigma >= sigma_n > sigma_c, which breaks in tension first).
   BondState b;
@@ -450,8 +449,8 @@ TEST_CASE("bond shear strength is capped at c - sigma_c tan(phi) when sigma_n ex
   CHECK(bond_stresses(b, beta, tphi).tau_c == Approx(b.coh + 3.0 * b.ten * tphi).epsilon(1e-14));
   // sigma and tau with moments: sigma = -Fn/A + beta |Mb| R/I, tau = |Fs|/A + beta |Mt| R/J.
   b.mb = Vec3(0, 3e-4, 4e-4);  // |Mb| = 5e-4
-  b.mt = -2e-4;  // the sign does not matter
-  b.fs = Vec3(0, 6.0, 8.0);  // |Fs| = 10
+  b.mt = -2e-4;                // the sign does not matter
+  b.fs = Vec3(0, 6.0, 8.0);    // |Fs| = 10
   const BondStresses st = bond_stresses(b, beta, tphi);
   CHECK(st.sigma == Approx(-3.0 * b.ten + beta * 5e-4 * b.radius / I).epsilon(1e-13));
   CHECK(st.tau == Approx(10.0 / A + beta * 2e-4 * b.radius / (2 * I)).epsilon(1e-13));

@@ -30,10 +30,10 @@ TEST_CASE("an unknown key is reported with a suggestion", "[config]") {
 
 TEST_CASE("a negative radius is rejected with its value and the bound", "[config]") {
   Config c = Config::from_string("[particles]\nradius_min = -0.5e-3\n", "case.toml");
-  CHECK_THROWS_WITH(read_particle_spec(c),
-                    Contains("case.toml: key 'particles.radius_min' = -0.0005: must be > 0"));
+  CHECK_THROWS_WITH(read_particle_spec(c), Contains("case.toml: key 'particles.radius_min' = -0.0005: must be > 0"));
   Config d = Config::from_string("[particles]\nradius_min = 1e-3\nradius_max = 0.5e-3\n", "case.toml");
-  CHECK_THROWS_WITH(read_particle_spec(d), Contains("'particles.radius_max'") && Contains("must be >= particles.radius_min"));
+  CHECK_THROWS_WITH(read_particle_spec(d),
+                    Contains("'particles.radius_max'") && Contains("must be >= particles.radius_min"));
 }
 
 TEST_CASE("a choice outside its set lists the allowed values", "[config]") {

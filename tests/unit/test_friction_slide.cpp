@@ -31,8 +31,7 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
 
 }  // namespace
 
-TEST_CASE("sphere sliding on a frictional plane: deceleration mu g, then rolls at 5/7 v0",
-          "[friction][wall]") {
+TEST_CASE("sphere sliding on a frictional plane: deceleration mu g, then rolls at 5/7 v0", "[friction][wall]") {
   const double R = 1.0e-3, rho = 2650.0, g = 9.81, mu = 0.3, v0 = 0.1;
   const double kn = 1.0e4, ks = 1.0e4;
   const double m = test::sphere_mass(R, rho);

@@ -113,8 +113,7 @@ TEST_CASE("no pipe across a gap; a bonded pair conducts whatever its gap", "[hea
   CHECK(400.0 - temp_of(*e, 0) == Approx(100.0 * G / (sphere_mass(r, kRho) * kCv)).epsilon(1e-10));
 }
 
-TEST_CASE("a 1-D chain between two wall temperatures reaches the linear profile and Q = dT / sum(eta L)",
-          "[heat]") {
+TEST_CASE("a 1-D chain between two wall temperatures reaches the linear profile and Q = dT / sum(eta L)", "[heat]") {
   auto e = std::make_unique<Engine>(Comm::world(), heat_settings());
   const std::vector<double> radii = {0.5e-3, 0.8e-3, 0.6e-3, 0.7e-3, 0.55e-3, 0.83e-3, 0.65e-3, 0.5e-3};
   const std::size_t n = radii.size();
@@ -156,8 +155,8 @@ TEST_CASE("a network eigenmode decays as the discrete solution (1 - lambda dt)^n
   // heat capacities and K the pipe Laplacian; an eigenvector v of K v = lambda C v evolves
   // under forward Euler as (1 - lambda dt)^n v exactly.
   auto e = std::make_unique<Engine>(Comm::world(), heat_settings());
-  const std::vector<double> radii = {0.6e-3, 0.5e-3, 0.8e-3, 0.62e-3, 0.7e-3, 0.55e-3, 0.83e-3, 0.66e-3, 0.51e-3,
-                                     0.75e-3, 0.6e-3, 0.7e-3};
+  const std::vector<double> radii = {0.6e-3,  0.5e-3,  0.8e-3,  0.62e-3, 0.7e-3, 0.55e-3,
+                                     0.83e-3, 0.66e-3, 0.51e-3, 0.75e-3, 0.6e-3, 0.7e-3};
   const std::size_t n = radii.size(), m = n - 2;  // interior unknowns 1..n-2
   const auto z = chain_positions(radii, 0.0);
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m, m), C = Eigen::MatrixXd::Zero(m, m);
@@ -189,7 +188,8 @@ TEST_CASE("a network eigenmode decays as the discrete solution (1 - lambda dt)^n
       CHECK(temp_of(*en, static_cast<GlobalId>(k)) - t0 == Approx(amp * v(k - 1)).margin(1e-9));
     CHECK(temp_of(*en, 0) == t0);
     // And the continuous-time decay exp(-lambda t) to first order in lambda dt.
-    if (mode == 0) CHECK(amp == Approx(std::exp(-lambda * dt * steps)).epsilon(0.5 * lambda * dt * lambda * dt * steps));
+    if (mode == 0)
+      CHECK(amp == Approx(std::exp(-lambda * dt * steps)).epsilon(0.5 * lambda * dt * lambda * dt * steps));
   }
 }
 
@@ -211,7 +211,7 @@ TEST_CASE("the explicit thermal step is stable just below its limit and unstable
     if (f < 1.0) {
       CHECK(diff < 20.0 * 1e-3);  // |1 - 2 f|^400 = 0.96^400 ~ 8e-8
     } else {
-      CHECK(diff > 20.0 * 1e3);   // 1.04^400 ~ 6.6e6
+      CHECK(diff > 20.0 * 1e3);  // 1.04^400 ~ 6.6e6
     }
     // Either way the heat content is conserved (the instability is a growing oscillation).
     const double q = e->thermal_stats().heat_content;

@@ -17,9 +17,7 @@ inline std::size_t index_of(const ParticleStore& p, GlobalId g) {
   throw std::runtime_error("gid not found");
 }
 
-inline double sphere_mass(double r, double rho) {
-  return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-}
+inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // Translational + rotational kinetic energy of the owned particles.
 inline double kinetic_energy(const ParticleStore& p) {

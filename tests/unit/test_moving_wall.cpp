@@ -21,8 +21,7 @@ using namespace rockdem;
 // Engine::step) can bring the contact in.  (In the engine version first reviewed for these
 // tests the criterion used the particles' displacement only, and the wall passed through
 // the sphere; fixed since.)
-TEST_CASE("moving plane wall hits a resting sphere: sphere leaves at twice the wall speed",
-          "[wall][moving]") {
+TEST_CASE("moving plane wall hits a resting sphere: sphere leaves at twice the wall speed", "[wall][moving]") {
   const double R = 1.0e-3, rho = 2650.0, kn = 1.0e6, V = 0.1;
   const double m = test::sphere_mass(R, rho);
   const double w = std::sqrt(kn / m);
@@ -67,8 +66,7 @@ TEST_CASE("moving plane wall hits a resting sphere: sphere leaves at twice the w
   CHECK(impulse_on_wall == Approx(-m * p.v[0].z()).epsilon(1e-9));
 }
 
-TEST_CASE("shrinking cylinder wall hits a resting sphere: sphere leaves at twice the wall speed",
-          "[wall][moving]") {
+TEST_CASE("shrinking cylinder wall hits a resting sphere: sphere leaves at twice the wall speed", "[wall][moving]") {
   // Along the radial line through the sphere the gap is rho - (Rc(t) - R) with Rc moving at
   // constant speed: the same 1-D problem as the plane (same tolerance).
   const double R = 1.0e-3, rho = 2650.0, kn = 1.0e6, V = 0.1, Rc = 5.0e-3;

@@ -52,8 +52,7 @@ PairSet listed_pairs(const ParticleStore& p, const PairList& pl) {
   PairSet out;
   REQUIRE(pl.offset.size() == p.n_owned + 1);
   for (std::size_t i = 0; i < p.n_owned; ++i)
-    for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k)
-      out.emplace_back(p.gid[i], p.gid[pl.j[k]]);
+    for (std::uint32_t k = pl.offset[i]; k < pl.offset[i + 1]; ++k) out.emplace_back(p.gid[i], p.gid[pl.j[k]]);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -118,8 +117,7 @@ TEST_CASE("cell-list pairs equal brute force on random polydisperse packings", "
       }
 }
 
-TEST_CASE("contact history follows the gid pair through a rebuild and a reordering",
-          "[neighbor][history]") {
+TEST_CASE("contact history follows the gid pair through a rebuild and a reordering", "[neighbor][history]") {
   LinearContactParams law;
   const double skin = 1.0e-4;
   ParticleStore p = random_packing(1500, 77, 0.6, false);
@@ -135,8 +133,7 @@ TEST_CASE("contact history follows the gid pair through a rebuild and a reorderi
   REQUIRE(wl.size() > 10);
   // Wall candidates: exactly the owned particles with gap < skin (overlap > -skin).
   std::size_t wall_ref = 0;
-  for (std::size_t i = 0; i < p.n_owned; ++i)
-    wall_ref += wall_geometry(walls[0].shape, p.x[i], p.r[i]).overlap > -skin;
+  for (std::size_t i = 0; i < p.n_owned; ++i) wall_ref += wall_geometry(walls[0].shape, p.x[i], p.r[i]).overlap > -skin;
   CHECK(wl.size() == wall_ref);
 
   // Markers: a unique shear force on every third touching pair (fn = 0 on some, to check
@@ -225,8 +222,7 @@ TEST_CASE("contact history follows the gid pair through a rebuild and a reorderi
   CHECK(wspurious == 0);
 }
 
-TEST_CASE("owner rule with ghosts: a pair is listed only by the owner of its lower gid",
-          "[neighbor][ghost]") {
+TEST_CASE("owner rule with ghosts: a pair is listed only by the owner of its lower gid", "[neighbor][ghost]") {
   LinearContactParams law;
   for (std::uint64_t seed : {3u, 4u, 5u}) {
     const double skin = 5.0e-5 * static_cast<double>(seed - 2);
@@ -248,9 +244,12 @@ TEST_CASE("owner rule with ghosts: a pair is listed only by the owner of its low
     long owned_owned = 0, owned_ghost = 0, bad = 0;
     for (const auto& [a, b] : got) {
       const bool ao = slot[a] < p.n_owned, bo = slot[b] < p.n_owned;
-      if (!ao) ++bad;
-      else if (bo) ++owned_owned;
-      else ++owned_ghost;
+      if (!ao)
+        ++bad;
+      else if (bo)
+        ++owned_owned;
+      else
+        ++owned_ghost;
     }
     CHECK(bad == 0);
     CHECK(owned_owned > 0);

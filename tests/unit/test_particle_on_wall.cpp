@@ -40,8 +40,7 @@ EngineSettings settle_settings(const Vec3& gravity) {
 
 }  // namespace
 
-TEST_CASE("sphere resting on a plane wall: overlap m g / (pi R E*), reaction m g",
-          "[wall][damping][emod]") {
+TEST_CASE("sphere resting on a plane wall: overlap m g / (pi R E*), reaction m g", "[wall][damping][emod]") {
   const double R = 1.0e-3, rho = 2650.0, g = 9.81, emod = 1.0e7;
   const double m = test::sphere_mass(R, rho);
   const double kn = kPi * R * emod;  // ball-facet: pi R^2 E* / R

@@ -101,14 +101,16 @@ TEST_CASE("hooks may remove themselves but not add hooks while running", "[hooks
   e->step();
   e->step();
   CHECK(calls == 1);
-  e->add_hook(HookPoint::kAfterStep, "adder", [](Engine& en) { en.add_hook(HookPoint::kAfterStep, "x", [](Engine&) {}); });
+  e->add_hook(HookPoint::kAfterStep, "adder",
+              [](Engine& en) { en.add_hook(HookPoint::kAfterStep, "x", [](Engine&) {}); });
   CHECK_THROWS_AS(e->step(), std::logic_error);
 }
 
 TEST_CASE("the phases, Control included, add up to the wall time", "[hooks][timers]") {
   auto e = free_ball();
   e->timers().reset();
-  e->add_hook(HookPoint::kAfterForces, "sleepy", [](Engine&) { std::this_thread::sleep_for(std::chrono::milliseconds(2)); });
+  e->add_hook(HookPoint::kAfterForces, "sleepy",
+              [](Engine&) { std::this_thread::sleep_for(std::chrono::milliseconds(2)); });
   e->run(5);
   {
     const ScopedPhase output(e->timers(), Phase::kOutput);

@@ -49,7 +49,7 @@ TEST_CASE("a reference file with a missing value or a short column is refused", 
   std::string short_col = text;
   short_col.replace(short_col.find("UCS_lab_MPa = [58.72, "), 22, "UCS_lab_MPa = [");
   const auto b = write_temp("rockdem_ref_short.toml", short_col);
-  CHECK_THROWS_WITH(read_study_reference(b),
-                    Contains("key 'tables34.UCS_lab_MPa'") && Contains("expected 4 values (one per temperature), got 3"));
+  CHECK_THROWS_WITH(read_study_reference(b), Contains("key 'tables34.UCS_lab_MPa'") &&
+                                                 Contains("expected 4 values (one per temperature), got 3"));
   CHECK_THROWS_AS(read_study_reference(write_temp("rockdem_ref_bad.toml", "[table1\n")), ConfigError);
 }

@@ -177,8 +177,7 @@ TEST_CASE("strains applied in fractions add up to the whole increment", "[heat][
 
 // The heating scenario's strain trigger counts the particles that have moved a set amount,
 // so that one rattler joining the pipe network does not force a strain step by itself.
-TEST_CASE("count_pending counts the particles whose pending change reached the threshold",
-          "[heat][expansion]") {
+TEST_CASE("count_pending counts the particles whose pending change reached the threshold", "[heat][expansion]") {
   auto e = std::make_unique<Engine>(Comm::world(), expansion_settings());
   auto& p = e->particles();
   const double dT[4] = {0.0, 9.999, 10.0, -25.0};  // K since the reference

@@ -92,12 +92,11 @@ TEST_CASE("leapfrog spring: bounded just below dt = 2 sqrt(m/k)", "[timestep][st
   CHECK(std::isfinite(u.back()));
 }
 
-TEST_CASE("leapfrog spring: blows up just above dt = 2 sqrt(m/k) at the predicted rate",
-          "[timestep][stability]") {
+TEST_CASE("leapfrog spring: blows up just above dt = 2 sqrt(m/k) at the predicted rate", "[timestep][stability]") {
   const Spring sp;
   const double dt = 1.01 * sp.limit();
-  const double wdt = std::sqrt(sp.k() / sp.m()) * dt;  // 2.02
-  const double c = 1.0 - 0.5 * wdt * wdt;              // -1.0402
+  const double wdt = std::sqrt(sp.k() / sp.m()) * dt;          // 2.02
+  const double c = 1.0 - 0.5 * wdt * wdt;                      // -1.0402
   const double lambda = std::abs(c - std::sqrt(c * c - 1.0));  // 1.327
   // Start from a tiny perturbation so 40 steps of growth (x 8e4) stay inside the linear
   // range |u| < delta0 (2e-5 m).
@@ -180,8 +179,7 @@ Expected expected_dt(double emod, double kratio, double rho) {
   const double ktB = std::max(knAB, ksAB);
   const double krA = (ksAB + ksAw) * rA * rA, krB = ksAB * rB * rB;
   Expected e;
-  e.formula = std::min({std::sqrt(mA / ktA), std::sqrt(IA / krA), std::sqrt(mB / ktB),
-                        std::sqrt(IB / krB)});
+  e.formula = std::min({std::sqrt(mA / ktA), std::sqrt(IA / krA), std::sqrt(mB / ktB), std::sqrt(IB / krB)});
   // PFC: k_tran,i = sum kn n_i^2 + ks (1 - n_i^2), k_rot,i = sum ks r^2 (1 - n_i^2), per DOF.
   // A: contact normals +x (B) and -z (floor); B: normal -x.
   const double ktA_dof[3] = {knAB + ksAw, ksAB + ksAw, ksAB + knAw};
@@ -201,8 +199,7 @@ Expected expected_dt(double emod, double kratio, double rho) {
 
 }  // namespace
 
-TEST_CASE("critical_timestep of a known configuration matches the formula",
-          "[timestep][critical]") {
+TEST_CASE("critical_timestep of a known configuration matches the formula", "[timestep][critical]") {
   const double emod = 1.0e8, rho = 2650.0;
   for (double kratio : {1.0, 4.0, 0.5}) {
     INFO("kratio = " << kratio);
@@ -220,9 +217,9 @@ TEST_CASE("critical_timestep of a known configuration matches the formula",
     floor.shape = PlaneWall{Vec3(0, 0, -1.03e-3), Vec3::UnitZ(), Vec3::Zero()};
     e.walls().push_back(floor);
     auto& p = e.particles();
-    p.add_owned(2, Vec3(5.0e-3, 5.0e-3, 0), 0.8e-3, rho);            // C: no candidate
-    p.add_owned(1, Vec3(1.6e-3 + 5.0e-5, 0, 0), 0.6e-3, rho);        // B
-    p.add_owned(0, Vec3::Zero(), 1.0e-3, rho);                         // A
+    p.add_owned(2, Vec3(5.0e-3, 5.0e-3, 0), 0.8e-3, rho);      // C: no candidate
+    p.add_owned(1, Vec3(1.6e-3 + 5.0e-5, 0, 0), 0.6e-3, rho);  // B
+    p.add_owned(0, Vec3::Zero(), 1.0e-3, rho);                 // A
     e.initialize();
     REQUIRE(e.pairs().size() == 1);
     REQUIRE(e.wall_pairs().size() == 1);
@@ -260,8 +257,7 @@ TEST_CASE("automatic timestep without any candidate contact is dt_max", "[timest
 // raised by 1/(sqrt(1+beta^2) - beta)^2, i.e. the critical step shrinks by
 // (sqrt(1+beta^2) - beta) (derived in the dashpot stability test above). Engine::rebuild
 // applies that factor before dt_safety.
-TEST_CASE("automatic timestep includes the dashpot correction of physics.md 4.4",
-          "[timestep][critical][dashpot]") {
+TEST_CASE("automatic timestep includes the dashpot correction of physics.md 4.4", "[timestep][critical][dashpot]") {
   const double emod = 1.0e8, rho = 2650.0, beta = 0.5;
   EngineSettings s;
   s.contact.use_emod = true;

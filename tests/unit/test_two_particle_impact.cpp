@@ -74,8 +74,7 @@ ImpactRecord run_impact(Engine& e, long max_steps) {
 
 }  // namespace
 
-TEST_CASE("head-on impact of equal spheres: duration pi sqrt(m_eff/kn), restitution 1",
-          "[impact][contact]") {
+TEST_CASE("head-on impact of equal spheres: duration pi sqrt(m_eff/kn), restitution 1", "[impact][contact]") {
   const double R = 1.0e-3, rho = 2650.0, kn = 1.0e6;
   const double m = test::sphere_mass(R, rho);
   const double meff = 0.5 * m;
@@ -125,8 +124,7 @@ TEST_CASE("head-on impact of equal spheres: duration pi sqrt(m_eff/kn), restitut
   CHECK(rec.max_overlap == Approx(2.0 * v0 / w).epsilon(wdt * wdt));
 }
 
-TEST_CASE("deformability method: kn = pi min(R1,R2)^2 E* / (R1+R2), unequal spheres",
-          "[impact][contact][emod]") {
+TEST_CASE("deformability method: kn = pi min(R1,R2)^2 E* / (R1+R2), unequal spheres", "[impact][contact][emod]") {
   const double R1 = 1.0e-3, R2 = 0.5e-3, rho = 2650.0, emod = 1.0e8, kratio = 2.0;
   const double kn = kPi * R2 * R2 * emod / (R1 + R2);
   const double m1 = test::sphere_mass(R1, rho), m2 = test::sphere_mass(R2, rho);
@@ -172,8 +170,7 @@ TEST_CASE("deformability method: kn = pi min(R1,R2)^2 E* / (R1+R2), unequal sphe
   CHECK(std::abs(test::linear_momentum(q).x() - m1 * v0) <= 1e-12 * m1 * v0);
 }
 
-TEST_CASE("oblique impact with friction: momentum, angular momentum, Coulomb impulse",
-          "[impact][contact][friction]") {
+TEST_CASE("oblique impact with friction: momentum, angular momentum, Coulomb impulse", "[impact][contact][friction]") {
   const double R = 1.0e-3, rho = 2650.0, kn = 1.0e6, mu = 0.3;
   const double m = test::sphere_mass(R, rho);
   const double I = 0.4 * m * R * R;
