@@ -83,3 +83,8 @@ option(ROCKDEM_FORMAT_CHECK "Test that the C++ sources follow .clang-format" OFF
 if(ROCKDEM_FORMAT_CHECK)
   add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 endif()
+
+# docs/configuration.md is generated from the keys the code reads (tools/config_reference.py):
+# a key added, removed or given another default without regenerating the page fails here.
+add_test(NAME docs_configuration_fresh
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/config_reference.py --check)
