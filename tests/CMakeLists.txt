@@ -78,8 +78,8 @@ add_test(NAME ucs_ranks
 set_tests_properties(ucs_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
 
 # The C++ sources follow .clang-format (tools/format.sh --check, clang-format 14; tools/test.sh
-# installs it). Off until the sources have been formatted once with tools/format.sh.
-option(ROCKDEM_FORMAT_CHECK "Test that the C++ sources follow .clang-format" OFF)
+# installs it). -DROCKDEM_FORMAT_CHECK=OFF where no clang-format 14 is at hand.
+option(ROCKDEM_FORMAT_CHECK "Test that the C++ sources follow .clang-format" ON)
 if(ROCKDEM_FORMAT_CHECK)
   add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/format.sh --check)
 endif()
