@@ -19,22 +19,11 @@ namespace rockdem {
 
 namespace {
 
-// The specimen before heating, as the first row of the stage table.
+// The specimen before heating, as the first row of the stage table (nothing broken yet).
 HeatingOutcome state_before_heating(Engine& e, const Container& box, double start) {
-  HeatingOutcome s0;
-  const GlobalStats g = e.stats();
-  const ThermalStats ts = e.thermal_stats();
+  HeatingOutcome s0 = specimen_heating_state(e, box);
   s0.target = start;
-  s0.t_min = ts.t_min;
-  s0.t_mean = ts.t_mean;
-  s0.t_max = ts.t_max;
-  s0.contacts = g.contacts;
-  s0.force_contacts = g.force_contacts;
-  s0.bonds = g.bonds;
-  s0.max_contact_force = max_contact_force(e);
-  s0.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
-  const ContainerState cs = box.measure(e, 1.0);
-  s0.wall_stress = cs.max_abs_stress();
+  s0.broken_tension = s0.broken_shear = 0;
   return s0;
 }
 

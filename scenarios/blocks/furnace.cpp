@@ -72,6 +72,24 @@ std::vector<std::string> HeatingRecorder::columns() {
           "sigma_bottom"};
 }
 
+HeatingOutcome specimen_heating_state(Engine& e, const Container& box) {
+  HeatingOutcome s;
+  const GlobalStats g = e.stats();
+  const ThermalStats ts = e.thermal_stats();
+  s.t_min = ts.t_min;
+  s.t_mean = ts.t_mean;
+  s.t_max = ts.t_max;
+  s.contacts = g.contacts;
+  s.force_contacts = g.force_contacts;
+  s.bonds = g.bonds;
+  s.broken_tension = g.broken_tension;
+  s.broken_shear = g.broken_shear;
+  s.max_contact_force = max_contact_force(e);
+  s.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
+  s.wall_stress = box.measure(e, 1.0).max_abs_stress();
+  return s;
+}
+
 double max_contact_force(const Engine& e) {
   const PairList& pl = e.pairs();
   const bool bonds = pl.bond.size() == pl.state.size();
@@ -197,21 +215,22 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
                                 out.strain_increments));
     if (done) break;
   }
-  const GlobalStats g = e.stats();
-  const ThermalStats ts = e.thermal_stats();
+  {
+    const HeatingOutcome now = specimen_heating_state(e, box);
+    out.t_min = now.t_min;
+    out.t_mean = now.t_mean;
+    out.t_max = now.t_max;
+    out.contacts = now.contacts;
+    out.force_contacts = now.force_contacts;
+    out.bonds = now.bonds;
+    out.broken_tension = now.broken_tension - g0.broken_tension;
+    out.broken_shear = now.broken_shear - g0.broken_shear;
+    out.max_contact_force = now.max_contact_force;
+    out.mean_contact_force = now.mean_contact_force;
+    out.wall_stress = now.wall_stress;
+  }
   out.time = t_offset + t;
-  out.t_min = ts.t_min;
-  out.t_mean = ts.t_mean;
-  out.t_max = ts.t_max;
-  out.contacts = g.contacts;
-  out.force_contacts = g.force_contacts;
-  out.bonds = g.bonds;
-  out.broken_tension = g.broken_tension - g0.broken_tension;
-  out.broken_shear = g.broken_shear - g0.broken_shear;
-  out.max_contact_force = max_contact_force(e);
-  out.mean_contact_force = g.force_contacts ? g.contact_force_sum / g.force_contacts : 0.0;
   for (int w : heaters) out.wall_heat += walls[w].heat_flow;
-  out.wall_stress = box.measure(e, 1.0).max_abs_stress();
   long cold = 0;
   for (std::size_t i = 0; i < e.particles().n_owned; ++i) cold += std::abs(e.particles().temp[i] - target) > 1.0;
   out.unheated = e.comm().sum(cold);

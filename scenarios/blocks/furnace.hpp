@@ -103,6 +103,9 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
 
 // Largest |contact force| (linear + bond parts) over ball-ball contacts, all ranks [N].
 double max_contact_force(const Engine& e);
+// The specimen as it is now (collective): temperatures, contacts, bonds, contact forces and
+// the largest wall stress; broken_* are the totals since the start of the run.
+HeatingOutcome specimen_heating_state(Engine& e, const Container& box);
 
 // Steady 1-D conduction through the specimen between its platens (top at start + dT,
 // bottom at start, lateral wall adiabatic), mechanics frozen; the specimen's state is
