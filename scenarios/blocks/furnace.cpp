@@ -216,18 +216,15 @@ HeatingOutcome heat_specimen(Engine& e, const Container& box, double target, con
     if (done) break;
   }
   {
-    const HeatingOutcome now = specimen_heating_state(e, box);
-    out.t_min = now.t_min;
-    out.t_mean = now.t_mean;
-    out.t_max = now.t_max;
-    out.contacts = now.contacts;
-    out.force_contacts = now.force_contacts;
-    out.bonds = now.bonds;
-    out.broken_tension = now.broken_tension - g0.broken_tension;
-    out.broken_shear = now.broken_shear - g0.broken_shear;
-    out.max_contact_force = now.max_contact_force;
-    out.mean_contact_force = now.mean_contact_force;
-    out.wall_stress = now.wall_stress;
+    // The stage's own counters, then the specimen's state over them.
+    const HeatingOutcome counted = out;
+    out = specimen_heating_state(e, box);
+    out.target = counted.target;
+    out.thermal_steps = counted.thermal_steps;
+    out.strain_increments = counted.strain_increments;
+    out.mech_steps = counted.mech_steps;
+    out.broken_tension -= g0.broken_tension;
+    out.broken_shear -= g0.broken_shear;
   }
   out.time = t_offset + t;
   for (int w : heaters) out.wall_heat += walls[w].heat_flow;
