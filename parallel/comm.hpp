@@ -45,6 +45,9 @@ struct Comm {
   void sum_in_place(std::span<double> v) const {
     if (!v.empty()) MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_SUM, comm);
   }
+  void max_in_place(std::span<double> v) const {
+    if (!v.empty()) MPI_Allreduce(MPI_IN_PLACE, v.data(), static_cast<int>(v.size()), MPI_DOUBLE, MPI_MAX, comm);
+  }
   // Exclusive prefix sum of a count (offset of this rank's block in a global array).
   long exscan(long v) const {
     long out = 0;
