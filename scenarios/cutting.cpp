@@ -29,6 +29,7 @@
 #include "scenarios/cutting/cut_statistics.hpp"
 #include "scenarios/cutting/cutter_set.hpp"
 #include "scenarios/cutting/rock_block.hpp"
+#include "scenarios/cutting/study_cuts.hpp"
 
 namespace rockdem {
 
@@ -37,7 +38,7 @@ namespace {
 constexpr double kZeroC = 273.15;  // [K]
 
 struct BlockState {
-  long particles = 0, bonds = 0;
+  long particles = 0, bonds = 0, base_balls = 0;
   double porosity = 0;
   double surface = 0;  // height of the free surface [m]
   double lateral_stress = 0;
@@ -60,6 +61,7 @@ BlockState bond_block(Engine& e, const Container& box, RockBlock& block, const S
   const GlobalStats g = e.stats();
   b.particles = g.particles;
   b.porosity = box.measure(e, g.ball_volume).porosity;
+  b.base_balls = block.fix_base_layer();
   block.open_top();
   b.surface = block.surface_height();
   if (s.cut.confinement > 0.0)
@@ -71,9 +73,9 @@ BlockState bond_block(Engine& e, const Container& box, RockBlock& block, const S
   b.surface = block.surface_height();
   b.lateral_stress = block.lateral_stress(b.surface);
   log::info(
-      "block: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), surface at {:.2f} mm, lateral stress "
-      "{:.4g} MPa (target {:.4g}), dt {:.3e} s",
-      b.particles, b.porosity, b.bonds, 2.0 * b.bonds / std::max(1L, b.particles), b.surface * 1e3,
+      "block: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), {} base balls fixed, surface at {:.2f} "
+      "mm, lateral stress {:.4g} MPa (target {:.4g}), dt {:.3e} s",
+      b.particles, b.porosity, b.bonds, 2.0 * b.bonds / std::max(1L, b.particles), b.base_balls, b.surface * 1e3,
       b.lateral_stress / 1e6, s.cut.confinement / 1e6, e.dt());
   return b;
 }
@@ -215,6 +217,7 @@ int run_cutting(RunContext& ctx) {
   std::vector<ScopedHook> hooks;
   hooks.reserve(3);
   const BlockState b = bond_block(e, box, block, genesis, s, hooks);
+  if (c.hold_end_faces) block.hold_end_faces();
 
   // The cutters, their tracks and their drive.
   double radius = 0.0;
@@ -334,6 +337,7 @@ int run_cutting(RunContext& ctx) {
   table += fmt::format("| CSM estimate | {:.4g} | - | {:.4g} | - | - | {:.3f} | {:.4g} | - | - |\n",
                        csm.normal_force / 1e3, csm.rolling_force / 1e3, csm.rolling_coefficient,
                        csm.specific_energy / 1e6);
+  table += study_cuts_markdown(c.penetration, c.spacing);
   const long broken_t = g1.broken_tension - g0.broken_tension, broken_s = g1.broken_shear - g0.broken_shear;
   const double se_b = specific_energy_broken(work, chips.detached_volume());
   log::info(
@@ -347,6 +351,8 @@ int run_cutting(RunContext& ctx) {
   Json js{{"particles", b.particles},
           {"bonds_installed", b.bonds},
           {"porosity", b.porosity},
+          {"base_balls_fixed", b.base_balls},
+          {"end_walls", c.hold_end_faces ? "held" : "servo"},
           {"block_m", {block.length(), block.width(), b.surface}},
           {"ball_radius_m", {s.spec.radius_min, s.spec.radius_max}},
           {"confinement_Pa", c.confinement},
@@ -368,6 +374,7 @@ int run_cutting(RunContext& ctx) {
           {"steady_window_m", {w.from, w.to}},
           {"per_cutter", per},
           {"csm", csm_json(csm)},
+          {"study_table6_same_P_S", study_cuts_json(c.penetration, c.spacing)},
           {"csm_input", {{"ucs_Pa", ci.ucs}, {"tensile_Pa", ci.tensile}, {"C", ci.constant}, {"psi", ci.psi}}},
           {"broken_tension", broken_t},
           {"broken_shear", broken_s},

@@ -27,6 +27,7 @@ CutSettings read_cut(Config& cfg, const PackSettings& pack, double radius_max) {
   c.confinement = cfg.get_double("cut.confinement", c.confinement, Range::non_negative());
   c.servo_alpha = cfg.get_double("cut.servo_alpha", c.servo_alpha, {0.0, 1.0, false, true});
   c.servo_vmax = cfg.get_double("cut.servo_vmax", c.servo_vmax, Range::positive());
+  c.hold_end_faces = cfg.get_choice("cut.end_walls", "held", {"held", "servo"}) == "held";
   c.relax_steps = cfg.get_int("cut.relax_steps", c.relax_steps, Range::non_negative());
   c.settle_steps = cfg.get_int("cut.settle_steps", c.settle_steps, Range::non_negative());
   c.record_every = cfg.get_int("cut.record_every", c.record_every, {1.0, std::nullopt});

@@ -25,11 +25,12 @@ struct CutSettings {
   double length = 0.0;         // travel of the centre [m]
   double confinement = 0.0;    // lateral wall stress [Pa]; 0: walls fixed
   double servo_alpha = 0.5;
-  double servo_vmax = 0.05;  // [m/s]
-  long relax_steps = 2000;   // after bonding, in the closed box
-  long settle_steps = 2000;  // after opening the top, at the confinement
-  long record_every = 20;    // steps between rows of forces.csv
-  long output_every = 500;   // steps between snapshots
+  double servo_vmax = 0.05;    // [m/s]
+  bool hold_end_faces = true;  // the entry and far walls fixed during the cut
+  long relax_steps = 2000;     // after bonding, in the closed box
+  long settle_steps = 2000;    // after opening the top, at the confinement
+  long record_every = 20;      // steps between rows of forces.csv
+  long output_every = 500;     // steps between snapshots
   double progress_seconds = 10.0;
 };
 
