@@ -33,7 +33,7 @@ struct Reader {
       if (!v) fail(key, "expected an array of numbers");
       out.push_back(*v);
     }
-    if (n && out.size() != n) fail(key, fmt::format("expected {} values (one per temperature), got {}", n, out.size()));
+    if (n && out.size() != n) fail(key, fmt::format("expected {} values (one per row), got {}", n, out.size()));
     return out;
   }
   LabAndModel pair(const std::string& key) const { return {number(key + ".lab"), number(key + ".pfc3d")}; }
@@ -45,6 +45,14 @@ const StudyHotRow* StudyReference::hot_row(double t_c) const {
   for (const StudyHotRow& r : tables34)
     if (std::abs(r.temperature_c - t_c) < 0.5) return &r;
   return nullptr;
+}
+
+std::vector<StudyCutRow> StudyReference::cut_rows(double penetration_mm, double spacing_mm) const {
+  std::vector<StudyCutRow> out;
+  for (const StudyCutRow& r : table6)
+    if (std::abs(r.penetration_mm - penetration_mm) < 0.05 && std::abs(r.spacing_mm - spacing_mm) < 0.05)
+      out.push_back(r);
+  return out;
 }
 
 StudyReference read_study_reference(const std::filesystem::path& file) {
@@ -71,6 +79,15 @@ StudyReference read_study_reference(const std::filesystem::path& file) {
     s.tables34.push_back({t[k], {phi_lab[k], phi_sim[k]}, {ucs_lab[k], ucs_sim[k]}});
   s.fmax_cold_n = r.number("figure10.max_contact_force_cold_N");
   s.fmax_hot_n = r.number("figure10.max_contact_force_hot_N");
+  const std::vector<double> run = r.list("table6.run", 0);
+  const auto t6 = r.list("table6.temperature_C", run.size());
+  const auto p6 = r.list("table6.penetration_mm", run.size());
+  const auto s6 = r.list("table6.spacing_mm", run.size());
+  const auto c6 = r.list("table6.confinement_MPa", run.size());
+  const auto f6 = r.list("table6.MNF_kN", run.size());
+  const auto e6 = r.list("table6.SE_MJ_per_m3", run.size());
+  for (std::size_t k = 0; k < run.size(); ++k)
+    s.table6.push_back({static_cast<int>(run[k]), t6[k], p6[k], s6[k], c6[k], f6[k], e6[k]});
   return s;
 }
 
