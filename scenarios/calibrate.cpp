@@ -299,6 +299,8 @@ int run_calibrate(RunContext& ctx) {
     Config out = cfg;
     out.set("run.scenario=\"compression\"");
     out.erase("calibrate");  // the targets are not keys of a compression run
+    // How this search was checkpointed (and where it was told to stop) is not the material.
+    out.erase("checkpoint");
     // The same specimen as the best iteration: its genesis geometry was made for this E*.
     out.set(fmt::format("pack.genesis_for_emod={:.6g}", best_packed_for));
     out.set(fmt::format("run.output=\"{}\"", (ctx.out / "compression").string()));

@@ -20,7 +20,7 @@
 #   calibrate   - the same on 1 rank for `rockdem calibrate` (one outer iteration from a far
 #                 start, so a genesis remake, several UCS sessions and a triaxial one): the
 #                 restart replays the search from the journal, so calibration.csv,
-#                 calibrated.toml (but its output folder and checkpoint keys) and the curves
+#                 calibrated.toml (but its output folder) and the curves
 #                 equal A's.
 #   ranks       - a checkpoint of A (compression) written inside the triaxial test, restarted
 #                 on 1 rank: it finishes, its UCS test is A's (read from the journal, exact),
@@ -127,9 +127,11 @@ compression) same curves.csv cracks.csv timeseries.csv; summary_equal ;;
 calibrate)
   [ "$(wc -l < a/calibration.csv)" -ge 4 ] || fail "the calibration made fewer than 3 tries: nothing to replay"
   same calibration.csv curves.csv cracks.csv
-  # calibrated.toml repeats the run's own output folder and checkpoint keys: the rest must agree.
-  diff <(grep -v "^output = \|^stop_after_writes = " a/calibrated.toml) \
-    <(grep -v "^output = \|^stop_after_writes = " b/calibrated.toml) || fail "calibrated.toml differs" ;;
+  # calibrated.toml repeats the run's own output folder: the rest must agree, and it must not
+  # carry the search's checkpoint keys (a stop_after_writes would stop the user's check).
+  grep -q "^stop_after_writes = \|^\[checkpoint\]" b/calibrated.toml && fail "calibrated.toml carries checkpoint keys"
+  diff <(grep -v "^output = " a/calibrated.toml) <(grep -v "^output = " b/calibrated.toml) ||
+    fail "calibrated.toml differs" ;;
 hot) same curves.csv cracks.csv tables34.csv ;;
 heat) same heating.csv heating_cracks.csv; summary_equal ;;
 esac
