@@ -4,6 +4,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -86,10 +88,27 @@ MeshSeries::MeshSeries(std::string dir, std::string base) : dir_(std::move(dir))
 
 std::string MeshSeries::pvd_path() const { return (std::filesystem::path(dir_) / (base_ + ".pvd")).string(); }
 
+void MeshSeries::resume(const Comm& comm, long after_step) {
+  entries_.clear();
+  if (!comm.root()) return;
+  std::ifstream in(pvd_path());
+  if (!in) return;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  static const std::regex dataset(R"re(<DataSet timestep="([^"]+)" part="0" file="(([^"]*)_([0-9]+)\.vtp)"/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset); it != std::sregex_iterator(); ++it) {
+    const long step = std::stol((*it)[4].str());
+    if ((*it)[3].str() == base_ && step <= after_step)
+      entries_.push_back({step, std::stod((*it)[1].str()), (*it)[2].str()});
+  }
+}
+
 std::string MeshSeries::write(const Comm& comm, const MeshWall& m, long step, double time) {
   const std::string file = fmt::format("{}_{:08d}.vtp", base_, step);
   const std::string path = (std::filesystem::path(dir_) / file).string();
-  entries_.push_back({time, file});
+  std::erase_if(entries_, [&](const Entry& e) { return e.step == step; });
+  entries_.push_back({step, time, file});
   run_agreed_on_root(comm, [&] {
     std::filesystem::create_directories(dir_);
     write_mesh_vtp(path, m);

@@ -25,11 +25,15 @@ struct MeshSeries {
   // digits>.vtp, then <dir>/<base>.pvd rewritten with every step written so far. Returns the
   // .vtp path.
   std::string write(const Comm& comm, const MeshWall& m, long step, double time);
+  // A restart from a checkpoint at `after_step`: takes over the entries an existing <base>.pvd
+  // lists up to that step (their .vtp files stay). Only rank 0 reads and writes the .pvd.
+  void resume(const Comm& comm, long after_step);
   std::string pvd_path() const;
 
  private:
   std::string dir_, base_;
   struct Entry {
+    long step;
     double time;
     std::string file;  // relative to dir_
   };

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <type_traits>
@@ -162,6 +164,27 @@ void make_folder(const std::string& dir) {
 SnapshotSeries::SnapshotSeries(std::string dir, std::string base) : dir_(std::move(dir)), base_(std::move(base)) {}
 
 std::string SnapshotSeries::xdmf_path() const { return (fs::path(dir_) / (base_ + ".xdmf")).string(); }
+
+void SnapshotSeries::resume(const Comm& comm, long after_step) {
+  // Every rank reads the index (entries are kept on every rank); the barrier keeps rank 0
+  // from rewriting it before all have read it.
+  entries_.clear();
+  std::ifstream in(xdmf_path());
+  if (in) {
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    static const std::regex grid(
+        R"re(<Grid Name="step_([0-9]+)" GridType="Uniform">\s*<Time Value="([^"]+)"/>\s*<Topology [^>]*NumberOfElements="([0-9]+)")re");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), grid); it != std::sregex_iterator(); ++it) {
+      const long step = std::stol((*it)[1].str());
+      if (step > after_step) continue;
+      entries_.push_back(
+          {step, std::stod((*it)[2].str()), std::stol((*it)[3].str()), fmt::format("{}_{:08d}.h5", base_, step)});
+    }
+  }
+  comm.barrier();
+}
 
 std::string SnapshotSeries::write(const Comm& comm, const ParticleStore& p, long step, double time) {
   const std::string file = fmt::format("{}_{:08d}.h5", base_, step);

@@ -27,6 +27,12 @@ struct SnapshotSeries {
   // rank failed, so callers never continue with ranks out of step.
   std::string write(const Comm& comm, const ParticleStore& p, long step, double time);
 
+  // Collective. A restart from a checkpoint at `after_step`: takes over the snapshots an
+  // existing <base>.xdmf lists up to that step (their .h5 files stay), so the index goes on
+  // where the checkpoint left it; the later ones belong to the abandoned continuation. No
+  // index: nothing to take over.
+  void resume(const Comm& comm, long after_step);
+
   // One snapshot as the XDMF index lists it.
   struct Entry {
     long step;

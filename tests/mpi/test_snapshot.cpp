@@ -204,6 +204,30 @@ TEST_CASE("snapshots store every rank's owned particles and an XDMF index", "[sn
   CHECK_FALSE(fs::exists(series.xdmf_path() + ".tmp"));
 }
 
+TEST_CASE("a restarted snapshot series lists the snapshots up to the checkpoint, then its own", "[snapshot]") {
+  const Comm comm = Comm::world();
+  const std::string dir = unique_dir(comm, "resume");
+  RemoveOnExit cleanup{comm, dir};
+  const ParticleStore p = make_store(comm.rank, 2 + comm.rank);
+  {
+    SnapshotSeries series(dir, "particles");
+    for (long step : {7L, 1234L, 2000L}) series.write(comm, p, step, 0.1 / 3.0 * static_cast<double>(step));
+  }
+  SnapshotSeries resumed(dir, "particles");
+  resumed.resume(comm, 1234);
+  REQUIRE(resumed.entries().size() == 2);
+  CHECK(resumed.entries()[1].step == 1234);
+  CHECK(resumed.entries()[1].time == 0.1 / 3.0 * 1234.0);
+  CHECK(resumed.entries()[1].file == "particles_00001234.h5");
+  CHECK(resumed.entries()[1].count == static_cast<long>(expected_gids(comm.size, [](int r) { return 2 + r; }).size()));
+  resumed.write(comm, p, 1500, 50.0);
+  if (!comm.root()) return;
+  const std::string xdmf = read_text(resumed.xdmf_path());
+  CHECK(occurrences(xdmf, "<Grid Name=\"step_") == 3);
+  CHECK(xdmf.find("particles_00002000.h5") == std::string::npos);
+  CHECK(xdmf.find("particles_00001500.h5:/position") != std::string::npos);
+}
+
 TEST_CASE("snapshots include ranks that own no particles", "[snapshot]") {
   const Comm comm = Comm::world();
   const std::string dir = unique_dir(comm, "empty");

@@ -142,3 +142,23 @@ TEST_CASE("a mesh wall is written as VTK XML polydata at its pose, with a .pvd s
   CHECK_THAT(p, Contains("cutter_00000000.vtp") && Contains("cutter_00000010.vtp") && Contains("timestep=\"0.001\""));
   fs::remove_all(d);
 }
+
+TEST_CASE("a restarted .pvd series keeps the entries up to the checkpoint and goes on", "[stl][vtk]") {
+  const fs::path d = scratch_dir();
+  MeshWall w = MeshWall::make(cube(), "cube");
+  {
+    MeshSeries series((d / "out").string(), "cutter");
+    for (long step : {0L, 10L, 20L}) series.write(Comm::world(), w, step, 1e-4 * static_cast<double>(step) / 3.0);
+  }
+  MeshSeries resumed((d / "out").string(), "cutter");
+  resumed.resume(Comm::world(), 10);
+  resumed.write(Comm::world(), w, 15, 5e-4);
+  std::ifstream pvd(resumed.pvd_path());
+  const std::string p((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  CHECK_THAT(p, Contains("cutter_00000000.vtp") && Contains("cutter_00000010.vtp") && Contains("cutter_00000015.vtp"));
+  CHECK_THAT(p, !Contains("cutter_00000020.vtp"));
+  // The times taken over are the written ones, to the last bit.
+  CHECK_THAT(p, Contains(fmt::format("timestep=\"{:.17g}\" part=\"0\" file=\"cutter_00000010.vtp\"", 1e-3 / 3.0)));
+  CHECK(p.find("cutter_00000010.vtp") < p.find("cutter_00000015.vtp"));
+  fs::remove_all(d);
+}
