@@ -205,13 +205,13 @@ int run_cutting(RunContext& ctx) {
 
   // The block: genesis at the soft genesis modulus in the closed box, as the lab's specimens.
   EngineSettings es = s.engine;
-  es.contact.fric = s.pack_fric;
+  es.contact.fric = s.genesis.fric;
   es.radius_hint = s.spec.radius_max;
   Engine e(ctx.comm, es);
   Container box(e, Container::Shape::kBox, s.pack.size, s.pack.wall_fric);
   RockBlock block(e, box);
-  SpecimenGenesis genesis(ctx, e, box, GenesisSetup{s.spec, s.pack, s.pack_emod, s.mass_scale, s.heat_capacity},
-                          s.genesis_for_emod);
+  SpecimenGenesis genesis(ctx, e, box, GenesisSetup{s.spec, s.pack, s.genesis.emod, s.mass_scale, s.heat_capacity},
+                          s.genesis.for_emod);
   std::vector<ScopedHook> hooks;
   hooks.reserve(3);
   const BlockState b = bond_block(e, box, block, genesis, s, hooks);

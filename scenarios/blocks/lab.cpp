@@ -51,14 +51,7 @@ LabSetup read_lab_setup(Config& cfg, std::uint64_t seed) {
   l.unload_vmax = cfg.get_double("test.unload_vmax", l.platen_velocity, Range::positive());
   l.ratio_warn = cfg.get_double("test.ratio_warn", l.ratio_warn, Range::positive());
   l.progress_seconds = cfg.get_double("output.progress_seconds", l.progress_seconds, Range::positive());
-  s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
-  s.pack_emod = cfg.get_double("pack.emod", s.micro.emod, Range::positive());
-  s.genesis_for_emod = cfg.get_double("pack.genesis_for_emod", s.micro.emod, Range::positive());
-  if (s.pack_emod != s.genesis_for_emod && (s.pack_fric != 0.0 || s.engine.motion.gravity.squaredNorm() != 0.0))
-    throw ConfigError(
-        fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
-                    "frictionless genesis without gravity (pack.fric = 0, gravity 0)",
-                    cfg.source()));
+  s.genesis = read_genesis_moduli(cfg, s.engine);
   s.regenesis_factor = cfg.get_double("pack.regenesis_factor", s.regenesis_factor, {1.0, std::nullopt, false});
   s.relax_steps = cfg.get_int("test.relax_steps", s.relax_steps, Range::non_negative());
   s.mass_scale = cfg.get_double("test.mass_scale", 1.0, {1.0, std::nullopt});
@@ -74,14 +67,14 @@ const LoadingResult* LabOutcome::ucs() const {
 
 Lab::Lab(RunContext& ctx, const LabSetup& setup, StageLog* log) : ctx_(ctx), setup_(setup), log_(log) {
   EngineSettings es = setup.engine;
-  es.contact.fric = setup.pack_fric;  // frictionless genesis (by default)
+  es.contact.fric = setup.genesis.fric;  // frictionless genesis (by default)
   es.radius_hint = setup.spec.radius_max;
   engine_ = std::make_unique<Engine>(ctx.comm, es);
   box_ = std::make_unique<Container>(*engine_, setup.pack.shape, setup.pack.size, setup.pack.wall_fric);
   genesis_ = std::make_unique<SpecimenGenesis>(ctx, *engine_, *box_,
-                                               GenesisSetup{setup.spec, setup.pack, setup.pack_emod, setup.mass_scale,
-                                                            setup.heat_capacity},
-                                               setup.genesis_for_emod, log);
+                                               GenesisSetup{setup.spec, setup.pack, setup.genesis.emod,
+                                                            setup.mass_scale, setup.heat_capacity},
+                                               setup.genesis.for_emod, log);
 }
 
 void Lab::set_material_laws(const MicroParams& m) {

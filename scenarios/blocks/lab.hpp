@@ -31,18 +31,9 @@ struct LabSetup {
   MicroParams micro;
   std::vector<double> confinements{0.0};
   LoadingSettings loading;
-  double pack_fric = 0.0;
-  // Genesis modulus E_g (pack.emod; default: the material's contact.emod). The packing is
-  // made with E_g and servoed to pack.stress * E_g / E*, which is the same geometry (the
-  // same overlaps relative to the radii) as a genesis with the material's E* at pack.stress
-  // (linear contacts: forces scale with the modulus at fixed overlaps). A soft E_g keeps
-  // genesis cheap (larger dt) whatever the material's stiffness.
-  // Valid for the default genesis: frictionless (pack.fric = 0: no shear history made at
-  // E_g), no gravity, contact.stiffness = "emod".
-  double pack_emod = 0.0;
-  // The material modulus the genesis geometry is made for (pack.genesis_for_emod; default
-  // contact.emod). calibrated.toml sets it so that a run rebuilds the calibrated specimen.
-  double genesis_for_emod = 0.0;
+  // The genesis' friction and moduli (pack.fric, pack.emod, pack.genesis_for_emod). A soft
+  // genesis modulus E_g keeps the genesis cheap (larger dt) whatever the material's stiffness.
+  GenesisModuli genesis;
   // Re-genesis when a new E* would change the locked-in isotropic stress of the packing by
   // more than this factor (pack.regenesis_factor; a new genesis is a new specimen, as
   // different as another seed, so it is kept for large moves); below it the packing is reused.

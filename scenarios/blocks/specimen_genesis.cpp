@@ -6,6 +6,19 @@
 
 namespace rockdem {
 
+GenesisModuli read_genesis_moduli(Config& cfg, const EngineSettings& engine) {
+  GenesisModuli m;
+  m.fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
+  m.emod = cfg.get_double("pack.emod", engine.contact.emod, Range::positive());
+  m.for_emod = cfg.get_double("pack.genesis_for_emod", engine.contact.emod, Range::positive());
+  if (m.emod != m.for_emod && (m.fric != 0.0 || engine.motion.gravity.squaredNorm() != 0.0))
+    throw ConfigError(
+        fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
+                    "frictionless genesis without gravity (pack.fric = 0, gravity 0)",
+                    cfg.source()));
+  return m;
+}
+
 SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& box, const GenesisSetup& g,
                                  double material_emod, StageLog* stages)
     : ctx_(ctx), e_(e), box_(box), g_(g), log_(stages) {

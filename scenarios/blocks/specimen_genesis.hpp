@@ -30,6 +30,18 @@ struct GenesisSetup {
   HeatCapacitySetting heat_capacity;  // the balls' heat capacity, set on the packed specimen
 };
 
+// The genesis' own contact keys beside the material's ([contact]): its friction pack.fric (0,
+// frictionless, by default), its modulus E_g = pack.emod and the material modulus its first
+// geometry is made for, pack.genesis_for_emod (both by default the material's contact.emod).
+// A genesis modulus other than that material modulus is refused (ConfigError) unless the
+// genesis is frictionless and without gravity, where the scaling above holds.
+struct GenesisModuli {
+  double fric = 0;      // pack.fric
+  double emod = 0;      // E_g, pack.emod [Pa]
+  double for_emod = 0;  // pack.genesis_for_emod [Pa] (calibrated.toml sets it: a run rebuilds its specimen)
+};
+GenesisModuli read_genesis_moduli(Config& cfg, const EngineSettings& engine);
+
 class SpecimenGenesis {
  public:
   // Generates the lattice in `box` (the engine holds the genesis contact law), initializes

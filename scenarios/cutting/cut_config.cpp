@@ -81,14 +81,7 @@ CuttingSetup read_cutting_setup(Config& cfg, std::uint64_t seed) {
                     "(and specimen.size = [length along the cut, width, height])",
                     cfg.source()));
   s.bond = read_bond_params(cfg, seed);
-  s.pack_fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
-  s.pack_emod = cfg.get_double("pack.emod", s.engine.contact.emod, Range::positive());
-  s.genesis_for_emod = cfg.get_double("pack.genesis_for_emod", s.engine.contact.emod, Range::positive());
-  if (s.pack_emod != s.genesis_for_emod && (s.pack_fric != 0.0 || s.engine.motion.gravity.squaredNorm() != 0.0))
-    throw ConfigError(
-        fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
-                    "frictionless genesis without gravity (pack.fric = 0, gravity 0)",
-                    cfg.source()));
+  s.genesis = read_genesis_moduli(cfg, s.engine);
   s.mass_scale = cfg.get_double("cut.mass_scale", 1.0, {1.0, std::nullopt});
   s.heat_capacity = read_heat_capacity(cfg, s.spec.density);
   s.cut = read_cut(cfg, s.pack, s.spec.radius_max);

@@ -8,6 +8,7 @@
 #include "core/bond_params.hpp"
 #include "core/cutter_profile.hpp"
 #include "scenarios/blocks/genesis.hpp"
+#include "scenarios/blocks/specimen_genesis.hpp"
 #include "scenarios/blocks/thermal_config.hpp"
 #include "scenarios/cutting/csm_estimate.hpp"
 
@@ -46,7 +47,7 @@ struct CuttingSetup {
   EngineSettings engine;
   PackSettings pack;
   BondParams bond;
-  double pack_fric = 0.0, pack_emod = 0.0, genesis_for_emod = 0.0;
+  GenesisModuli genesis;  // pack.fric, pack.emod, pack.genesis_for_emod
   double mass_scale = 1.0;
   HeatCapacitySetting heat_capacity;
   CutSettings cut;
