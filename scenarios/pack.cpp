@@ -80,6 +80,7 @@ int run_pack(RunContext& ctx) {
 
   PackRecorder rec(ctx, e, box, restart_path.empty() ? -1 : e.step_index());
   SnapshotSeries snaps((ctx.out / "snapshots").string(), "particles");
+  if (!restart_path.empty()) snaps.resume(ctx.comm, e.step_index());
   Checkpointer ck(ctx.comm, cks, CheckpointMeta{"pack", cfg.resolved_toml(), seed, {}, {}});
   ck.start(e);
   PackResult res = run_pack_stages(e, box, spec, ps, scale0, seed, rec, snaps, &ck, from);

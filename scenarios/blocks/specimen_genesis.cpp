@@ -26,6 +26,7 @@ SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& bo
   snaps_ = std::make_unique<SnapshotSeries>((ctx_.out / "snapshots").string(), "particles");
   if (log_ && log_->restarting()) {
     // The first genesis is finished (later ones come back through remake) or in progress.
+    snaps_->resume(ctx_.comm, log_->restart_step());
     genesis_settings_ = e_.settings();
     rec_ = std::make_unique<PackRecorder>(ctx_, e_, box_, log_->restart_step());
     if (!replay_finished(1)) run(material_emod);
