@@ -6,13 +6,17 @@
 // cutter in its own frame (forces.csv), the broken bonds (cracks.csv), snapshots of the balls
 // and the cutters, and summarises the mean normal force over the steady window, peaks, the
 // rolling coefficient, the specific energy, the CSM estimate and the chips (summary.json).
+// Every stage checkpoints and resumes (scenarios/blocks/stage_log.hpp; what the journal holds
+// for each stage: scenarios/cutting/cut_position.hpp).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "core/cutter_profile.hpp"
+#include "io/checkpoint/checkpointer.hpp"
 #include "io/csv.hpp"
 #include "io/log.hpp"
 #include "io/mesh_vtk.hpp"
@@ -23,9 +27,11 @@
 #include "scenarios/blocks/progress.hpp"
 #include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/blocks/specimen_genesis.hpp"
+#include "scenarios/blocks/stage_log.hpp"
 #include "scenarios/cutting/chips.hpp"
 #include "scenarios/cutting/csm_estimate.hpp"
 #include "scenarios/cutting/cut_config.hpp"
+#include "scenarios/cutting/cut_position.hpp"
 #include "scenarios/cutting/cut_statistics.hpp"
 #include "scenarios/cutting/cutter_set.hpp"
 #include "scenarios/cutting/rock_block.hpp"
@@ -36,46 +42,86 @@ namespace {
 
 constexpr double kZeroC = 273.15;  // [K]
 
-struct BlockState {
-  long particles = 0, bonds = 0;
-  double porosity = 0;
-  double surface = 0;  // height of the free surface [m]
-  double lateral_stress = 0;
-  double genesis_seconds = 0;
-};
+// Steps the stage in progress until `k` reaches `total`; after each step the log may write a
+// checkpoint with the stage's position at() or stop the run (RunStopped).
+void run_steps(Engine& e, StageLog& stages, long& k, long total, const std::function<Json()>& at) {
+  while (k < total) {
+    e.step();
+    ++k;
+    stages.step(e, at);
+  }
+}
 
-// Restore the packing, switch to the material's contact law, bond, relax in the closed box
-// (as Lab::bond does for the lab's cylinders), then open the top and settle at the confinement.
-BlockState bond_block(Engine& e, const Container& box, RockBlock& block, const SpecimenGenesis& genesis,
-                      const CuttingSetup& s, std::vector<ScopedHook>& hooks) {
+// Stage "bond": the packing back, the material's contact law (its friction replaces the
+// genesis' pack.fric), bonds, then cut.relax_steps steps in the closed box (as Lab::bond does
+// for the lab's cylinders). After it, the engine holds the material's laws and the skin bonding
+// set, also when a restart finds the stage finished.
+BlockState bond_block(Engine& e, const Container& box, const SpecimenGenesis& genesis, const CuttingSetup& s,
+                      StageLog& stages) {
+  e.set_contact_law(s.engine.contact);
+  const Json* done = stages.finished("bond");
+  const bool resuming = stages.resuming("bond");
   BlockState b;
-  b.genesis_seconds = genesis.elapsed();
-  e.set_contact_law(s.engine.contact);  // the material's friction replaces the genesis' pack.fric
-  genesis.restore();
-  box.stop(e);  // the packing was saved with the genesis servo's last wall velocities
-  e.step();     // rebuild: stiffnesses from the material's moduli
-  b.bonds = e.install_bonds(s.bond);
-  e.request_rebuild();
-  e.run(s.cut.relax_steps);
+  long k = 0;
+  if (done || resuming) {
+    b = BlockState::from_json(done ? *done : stages.position().at("block"));
+    e.set_bond_law(s.bond);
+    e.set_skin(b.skin);
+    if (done) return b;
+    k = stages.position().at("steps").get<long>();
+    stages.restore(e);
+  } else {
+    b.genesis_seconds = genesis.elapsed();
+    genesis.restore();
+    box.stop(e);  // the packing was saved with the genesis servo's last wall velocities
+    e.step();     // rebuild: stiffnesses from the material's moduli
+    b.bonds = e.install_bonds(s.bond);
+    b.skin = e.settings().skin;
+    e.request_rebuild();
+  }
+  stages.begin("bond");
+  run_steps(e, stages, k, s.cut.relax_steps, [&] { return Json{{"steps", k}, {"block", b.to_json()}}; });
   const GlobalStats g = e.stats();
   b.particles = g.particles;
   b.porosity = box.measure(e, g.ball_volume).porosity;
-  block.open_top();
-  b.surface = block.surface_height();
-  if (s.cut.confinement > 0.0)
-    hooks.emplace_back(e, HookPoint::kAfterForces, "confinement",
-                       block.confinement_hook({s.cut.confinement, s.cut.servo_alpha, s.cut.servo_vmax}, b.surface));
-  else
-    box.stop(e);
-  e.run(s.cut.settle_steps);
-  b.surface = block.surface_height();
-  b.lateral_stress = block.lateral_stress(b.surface);
-  log::info(
-      "block: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), surface at {:.2f} mm, lateral stress "
-      "{:.4g} MPa (target {:.4g}), dt {:.3e} s",
-      b.particles, b.porosity, b.bonds, 2.0 * b.bonds / std::max(1L, b.particles), b.surface * 1e3,
-      b.lateral_stress / 1e6, s.cut.confinement / 1e6, e.dt());
+  stages.finish("bond", b.to_json());
   return b;
+}
+
+// Stage "settle": the top taken away (the free surface), the lateral walls servoed to the
+// confinement over their faces up to the surface (or fixed when it is 0), cut.settle_steps
+// steps. The confinement's hook stays for the cut.
+void settle_block(Engine& e, const Container& box, RockBlock& block, const CutSettings& c, StageLog& stages,
+                  BlockState& b, std::vector<ScopedHook>& hooks) {
+  const Json* done = stages.finished("settle");
+  long k = 0;
+  if (done) {
+    b = BlockState::from_json(*done);
+  } else if (stages.resuming("settle")) {
+    b = BlockState::from_json(stages.position().at("block"));
+    k = stages.position().at("steps").get<long>();
+    stages.restore(e);
+  } else {
+    block.open_top();
+    b.confine_height = block.surface_height();
+    if (c.confinement == 0.0) box.stop(e);
+  }
+  if (c.confinement > 0.0)
+    hooks.emplace_back(e, HookPoint::kAfterForces, "confinement",
+                       block.confinement_hook({c.confinement, c.servo_alpha, c.servo_vmax}, b.confine_height));
+  if (!done) {
+    stages.begin("settle");
+    run_steps(e, stages, k, c.settle_steps, [&] { return Json{{"steps", k}, {"block", b.to_json()}}; });
+    b.surface = block.surface_height();
+    b.lateral_stress = block.lateral_stress(b.surface);
+    b.entry_x = block.entry_x();
+    stages.finish("settle", b.to_json());
+    log::info(
+        "block: {} particles, porosity {:.4f}, {} bonds ({:.2f} per particle), surface at {:.2f} mm, lateral stress "
+        "{:.4g} MPa (target {:.4g}), dt {:.3e} s",
+        b.particles, b.porosity, b.bonds, 2.0 * b.bonds / std::max(1L, b.particles), b.surface * 1e3,
+        b.lateral_stress / 1e6, c.confinement / 1e6, e.dt());
+  }
 }
 
 // The cutter mesh: the generated CCS profile or the STL file, and its rim radius.
@@ -116,47 +162,45 @@ std::vector<std::string> force_columns(int n) {
   return c;
 }
 
-// forces.csv rows, the samples for the statistics and the work of the cutter forces.
+// forces.csv rows, and the history the statistics need: the samples, the work of the cutter
+// forces, the penetrations. The history is kept as its own rows too (CutPosition::history), so
+// that a restart rebuilds it exactly from the journal.
 class CutRecorder {
  public:
-  CutRecorder(RunContext& ctx, const CutterSet& cutters, double entry_x, double penetration)
+  // `history`: the rows a restart's journal holds (none in a fresh cut).
+  CutRecorder(const CutterSet& cutters, CsvWriter& forces, double entry_x, double penetration,
+              const std::vector<std::vector<double>>& history)
       : cutters_(cutters),
+        forces_(forces),
         entry_x_(entry_x),
         penetration_(penetration),
-        csv_((ctx.out / "forces.csv").string(), force_columns(cutters.size()), ctx.comm.root()),
-        cracks_((ctx.out / "cracks.csv").string(), crack_columns(), ctx.comm.root()),
         samples_(static_cast<std::size_t>(cutters.size())),
         equivalent_(samples_.size()),
         work_(samples_.size(), 0.0),
-        penetrations_(samples_.size()) {}
+        penetrations_(samples_.size()) {
+    for (const auto& row : history) add(row);
+  }
 
   // Collective. t: time since the cut began; broken: bonds broken since then (tension, shear).
   void record(Engine& e, double t, long broken_t, long broken_s, double lateral_stress) {
     std::vector<double> row{static_cast<double>(e.step_index()), e.time(), 0.0};
+    std::vector<double> kept{e.time(), 0.0};
     for (int k = 0; k < cutters_.size(); ++k) {
       const CutterLoad l = cutters_.load(k, t);
       const TouchTemperature tt = cutters_.touching_temperature(k);
       const double travel = linear_pose(cutters_.track(k), t).centre.x() - entry_x_;
       const double pen = penetration_ - cutters_.height_offset(k);
-      row[2] = travel;
+      row[2] = kept[1] = travel;
       row.insert(row.end(), {l.normal, l.rolling, l.side, l.moment.x(), l.moment.y(), l.moment.z(),
                              static_cast<double>(l.contacts), tt.mean, tt.max, pen});
-      penetrations_[k].push_back({travel, pen});
-      // The spin is prescribed (v / R), so the contacts' moment about the axle M_b is work the
-      // drive does too: per unit travel the cutter takes F_R - M_b / R (physics.md §13.1), the
-      // rolling force of the energy balance. The normal force does no work (penetration control).
-      const double f_eq = l.rolling - l.moment.y() / cutters_.track(k).radius;
-      auto& eq = equivalent_[k];
-      if (!eq.empty()) work_[k] += 0.5 * (f_eq + eq.back().rolling) * (travel - eq.back().travel);
-      samples_[k].push_back({e.time(), travel, l.normal, l.rolling, l.side});
-      eq.push_back({e.time(), travel, l.normal, f_eq, l.side});
-      t_touch_max_ = std::max(t_touch_max_, tt.max);
+      kept.insert(kept.end(), {l.normal, l.rolling, l.side, l.moment.y(), tt.max, pen});
     }
     row.insert(row.end(), {static_cast<double>(broken_t), static_cast<double>(broken_s), lateral_stress});
+    add(kept);
     const ScopedPhase output(e.timers(), Phase::kOutput);
-    csv_.row(row);
+    forces_.row(row);
   }
-  void write_breaks(Engine& e) { rockdem::write_breaks(e, 0, std::nullopt, cracks_); }
+  const std::vector<std::vector<double>>& history() const { return history_; }
   const std::vector<CutSample>& samples(int k) const { return samples_[k]; }
   // The same with the rolling force of the energy balance, F_R - M_b / R.
   const std::vector<CutSample>& equivalent(int k) const { return equivalent_[k]; }
@@ -171,9 +215,30 @@ class CutRecorder {
   double touch_max() const { return t_touch_max_; }
 
  private:
+  // One history row (CutPosition::history) into the statistics' samples.
+  void add(const std::vector<double>& row) {
+    const double time = row[0], travel = row[1];
+    for (int k = 0; k < cutters_.size(); ++k) {
+      const double* c = &row[2 + 6 * static_cast<std::size_t>(k)];
+      const double normal = c[0], rolling = c[1], side = c[2], moment_b = c[3], touch_max = c[4], pen = c[5];
+      penetrations_[k].push_back({travel, pen});
+      // The spin is prescribed (v / R), so the contacts' moment about the axle M_b is work the
+      // drive does too: per unit travel the cutter takes F_R - M_b / R (physics.md §13.1), the
+      // rolling force of the energy balance. The normal force does no work (penetration control).
+      const double f_eq = rolling - moment_b / cutters_.track(k).radius;
+      auto& eq = equivalent_[k];
+      if (!eq.empty()) work_[k] += 0.5 * (f_eq + eq.back().rolling) * (travel - eq.back().travel);
+      samples_[k].push_back({time, travel, normal, rolling, side});
+      eq.push_back({time, travel, normal, f_eq, side});
+      t_touch_max_ = std::max(t_touch_max_, touch_max);
+    }
+    history_.push_back(row);
+  }
+
   const CutterSet& cutters_;
+  CsvWriter& forces_;
   double entry_x_, penetration_;
-  CsvWriter csv_, cracks_;
+  std::vector<std::vector<double>> history_;
   std::vector<std::vector<CutSample>> samples_, equivalent_;
   std::vector<double> work_;                                          // of the drive, translation and spin [J]
   std::vector<std::vector<std::pair<double, double>>> penetrations_;  // (travel, penetration)
@@ -200,8 +265,17 @@ Json chips_json(const ChipSummary& c) {
 
 int run_cutting(RunContext& ctx) {
   const CuttingSetup s = read_cutting_setup(ctx.cfg, ctx.seed);
-  const ScenarioRun run(ctx, "cutting");
   const CutSettings& c = s.cut;
+  // The cutter mesh first: a penetration it cannot take is refused before the genesis.
+  double radius = 0.0;
+  const MeshWall proto = cutter_prototype(s.cutter, radius);
+  if (c.penetration >= radius)
+    throw ConfigError(
+        fmt::format("key 'cut.penetration' = {}: must be below the cutter radius {}", c.penetration, radius));
+  StageLog stages(ctx, "cutting", read_checkpoint_settings(ctx.cfg, ctx.out));
+  const ScenarioRun run(ctx, "cutting");
+  CsvWriter& forces = stages.csv("forces.csv", force_columns(c.cutters));
+  CsvWriter& cracks = stages.csv("cracks.csv", crack_columns());
 
   // The block: genesis at the soft genesis modulus in the closed box, as the lab's specimens.
   EngineSettings es = s.engine;
@@ -211,26 +285,35 @@ int run_cutting(RunContext& ctx) {
   Container box(e, Container::Shape::kBox, s.pack.size, s.pack.wall_fric);
   RockBlock block(e, box);
   SpecimenGenesis genesis(ctx, e, box, GenesisSetup{s.spec, s.pack, s.genesis.emod, s.mass_scale, s.heat_capacity},
-                          s.genesis.for_emod);
+                          s.genesis.for_emod, &stages);
   std::vector<ScopedHook> hooks;
   hooks.reserve(3);
-  const BlockState b = bond_block(e, box, block, genesis, s, hooks);
+  BlockState b = bond_block(e, box, genesis, s, stages);
+  settle_block(e, box, block, c, stages, b, hooks);
 
-  // The cutters, their tracks and their drive.
-  double radius = 0.0;
-  const MeshWall proto = cutter_prototype(s.cutter, radius);
-  if (c.penetration >= radius)
-    throw ConfigError(
-        fmt::format("key 'cut.penetration' = {}: must be below the cutter radius {}", c.penetration, radius));
-  const std::vector<LinearTrack> tracks = cut_tracks(c, radius, block.entry_x(), b.surface, s.spec.radius_max);
+  // The cutters, their tracks and their drive. A restart inside the cut makes them before the
+  // engine is restored: its checkpoint holds them among its walls.
+  const std::vector<LinearTrack> tracks = cut_tracks(c, radius, b.entry_x, b.surface, s.spec.radius_max);
   CutterSet cutters(e, proto, tracks, s.cutter.fric, s.cutter.temperature);
   if (s.cutter.temperature && e.settings().thermal.couple_every == 0) e.set_thermal_coupling(1);
-  const double t0 = e.time();
+  CutPosition pos;
+  const bool resumed = stages.resuming("cut");
+  if (resumed) {
+    pos = CutPosition::from_json(stages.position());
+    stages.restore(e);
+    cutters.set_servo_state({pos.servo_height, pos.servo_vz});
+  } else {
+    const GlobalStats g0 = e.stats();
+    pos.t0 = e.time();
+    pos.step0 = e.step_index();
+    pos.broken_tension0 = g0.broken_tension;
+    pos.broken_shear0 = g0.broken_shear;
+  }
+  const double t0 = pos.t0;
   hooks.emplace_back(e, HookPoint::kBeforeStep, "cutter_motion", cutters.drive_hook(t0));
   if (c.force_control)
     hooks.emplace_back(e, HookPoint::kAfterForces, "cutter_force_servo",
                        cutters.force_servo_hook({c.normal_force, c.force_alpha, c.force_vmax}));
-  const GlobalStats g0 = e.stats();
   const long steps_estimate = std::lround(c.length / (c.speed * e.dt()));
   log::info(
       "cut: {} cutter(s) of radius {:.4g} mm at spacing {:.4g} mm, penetration {:.3g} mm, speed {:.3g} m/s over "
@@ -242,47 +325,64 @@ int run_cutting(RunContext& ctx) {
                            : std::string("no heat"),
       steps_estimate, e.dt());
 
-  // The cut.
+  // The cut (after a restart, its part from the checkpoint on: timing and progress).
   e.timers().reset();
-  const long step0 = e.step_index();
-  CutRecorder rec(ctx, cutters, block.entry_x(), c.penetration);
+  const long step0 = pos.step0, done0 = e.step_index() - step0;
+  const long broken_t0 = pos.broken_tension0, broken_s0 = pos.broken_shear0;
+  CutRecorder rec(cutters, forces, b.entry_x, c.penetration, pos.history);
+  pos.history.clear();  // the recorder keeps it from here
   SnapshotSeries snaps((ctx.out / "snapshots").string(), "cut");
   std::vector<MeshSeries> meshes;
   for (int k = 0; k < cutters.size(); ++k)
     meshes.emplace_back((ctx.out / "snapshots").string(), fmt::format("cutter{}", k));
+  if (resumed) {
+    snaps.resume(ctx.comm, stages.restart_step());
+    for (MeshSeries& m : meshes) m.resume(ctx.comm, stages.restart_step());
+  }
   auto snapshot = [&]() {
     const ScopedPhase output(e.timers(), Phase::kOutput);
     snaps.write(e.comm(), e.particles(), e.step_index(), e.time());
     for (int k = 0; k < cutters.size(); ++k)
       meshes[k].write(e.comm(), std::get<MeshWall>(e.walls()[cutters.wall(k)].shape), e.step_index(), e.time());
+    pos.last_snapshot = e.step_index();
   };
-  snapshot();
-  Progress progress("cut", steps_estimate, c.progress_seconds);
-  long last_snapshot = e.step_index();
+  if (!resumed) snapshot();
+  Progress progress("cut", steps_estimate - done0, c.progress_seconds);
+  // Where the cut is, at a checkpoint.
+  auto position = [&] {
+    CutPosition p = pos;
+    const CutterSet::ServoState servo = cutters.servo_state();
+    p.servo_height = servo.height;
+    p.servo_vz = servo.vz;
+    p.cut_seconds = pos.cut_seconds + progress.elapsed();
+    p.history = rec.history();
+    return p.to_json();
+  };
+  stages.begin("cut");
   while (c.speed * (e.time() - t0) < c.length) {
     e.step();
     const long done = e.step_index() - step0;
     if (done % c.record_every == 0) {
       const GlobalStats g = e.stats();
-      rec.record(e, e.time() - t0, g.broken_tension - g0.broken_tension, g.broken_shear - g0.broken_shear,
+      rec.record(e, e.time() - t0, g.broken_tension - broken_t0, g.broken_shear - broken_s0,
                  block.lateral_stress(b.surface));
-      rec.write_breaks(e);
-      progress.set_total(done + std::lround((c.length - c.speed * (e.time() - t0)) / (c.speed * e.dt())));
+      write_breaks(e, 0, std::nullopt, cracks);
+      progress.set_total(done - done0 + std::lround((c.length - c.speed * (e.time() - t0)) / (c.speed * e.dt())));
       const CutterLoad l = cutters.load(0, e.time() - t0);
-      progress.update(done, e.time(),
+      progress.update(done - done0, e.time(),
                       fmt::format("moved {:.1f} mm  F_N {:.4g} kN  F_R {:.4g} kN  broken {}",
                                   (c.speed * (e.time() - t0)) * 1e3, l.normal / 1e3, l.rolling / 1e3,
-                                  g.broken_tension + g.broken_shear - g0.broken_tension - g0.broken_shear));
+                                  g.broken_tension + g.broken_shear - broken_t0 - broken_s0));
     }
-    if (done % c.output_every == 0) {
-      snapshot();
-      last_snapshot = e.step_index();
-    }
+    if (done % c.output_every == 0) snapshot();
+    stages.step(e, position);
   }
-  if (last_snapshot != e.step_index()) snapshot();
-  rec.write_breaks(e);
+  if (pos.last_snapshot != e.step_index()) snapshot();
+  write_breaks(e, 0, std::nullopt, cracks);
   const long cut_steps = e.step_index() - step0;
-  run.write_timing(e, cut_steps);
+  run.write_timing(e, cut_steps - done0);
+  const double cut_seconds = pos.cut_seconds + progress.elapsed();
+  stages.finish("cut", Json::object());
 
   // What the cut did.
   const GlobalStats g1 = e.stats();
@@ -334,7 +434,7 @@ int run_cutting(RunContext& ctx) {
   table += fmt::format("| CSM estimate | {:.4g} | - | {:.4g} | - | - | {:.3f} | {:.4g} | - | - |\n",
                        csm.normal_force / 1e3, csm.rolling_force / 1e3, csm.rolling_coefficient,
                        csm.specific_energy / 1e6);
-  const long broken_t = g1.broken_tension - g0.broken_tension, broken_s = g1.broken_shear - g0.broken_shear;
+  const long broken_t = g1.broken_tension - broken_t0, broken_s = g1.broken_shear - broken_s0;
   const double se_b = specific_energy_broken(work, chips.detached_volume());
   log::info(
       "\nsteady window: travel {:.1f} to {:.1f} mm\n{}\nbroken bonds {} tension + {} shear; {} chips ({:.4g} cm^3, "
@@ -374,7 +474,7 @@ int run_cutting(RunContext& ctx) {
           {"chips", chips_json(chips)},
           {"specific_energy_B_J_m3", se_b},
           {"genesis_seconds", b.genesis_seconds},
-          {"cut_seconds", progress.elapsed()},
+          {"cut_seconds", cut_seconds},
           {"ranks", ctx.comm.size}};
   run.write_json("summary.json", js);
   run.write_text("cut.md", "# Linear cut\n\n" + table);

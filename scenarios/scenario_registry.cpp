@@ -19,7 +19,7 @@ const std::map<std::string, ScenarioInfo>& scenario_registry() {
       {"cutting",
        {"linear cut by disc cutters over a bonded rock block under confinement: forces, specific energy, CSM "
         "estimate, broken bonds, chips",
-        &run_cutting}},
+        &run_cutting, true}},
       {"gap",
        {"sim-to-real gap: lab data against the model over packing seeds (`rockdem gap`; cases run as parallel "
         "cached jobs)",

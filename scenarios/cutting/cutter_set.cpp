@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -52,6 +53,14 @@ StepHook CutterSet::force_servo_hook(const ServoParams& sp) {
       vz_[k] = w.contacts > 0 ? servo_velocity(sp, w.force.z(), 1.0, w.stiffness_sum, e.dt()) : 0.0;
     }
   };
+}
+
+void CutterSet::set_servo_state(const ServoState& s) {
+  if (s.height.size() != tracks_.size() || s.vz.size() != tracks_.size())
+    throw std::invalid_argument(
+        fmt::format("cutter servo state of {} cutters for a set of {}", s.height.size(), tracks_.size()));
+  height_ = s.height;
+  vz_ = s.vz;
 }
 
 CutterLoad CutterSet::load(int k, double t) const {

@@ -49,6 +49,14 @@ class CutterSet {
   StepHook force_servo_hook(const ServoParams& sp);
   // How far cutter k has been raised above its track by the servo [m] (0 under penetration control).
   double height_offset(int k) const { return height_[k]; }
+  // The force servo's state: every cutter's height offset [m] and vertical velocity [m/s], what
+  // a checkpoint keeps beside the cutters' walls (their poses, motions and loads).
+  struct ServoState {
+    std::vector<double> height, vz;
+  };
+  ServoState servo_state() const { return {height_, vz_}; }
+  // Throws std::invalid_argument for a state of another number of cutters.
+  void set_servo_state(const ServoState& s);
   CutterLoad load(int k, double t) const;
   TouchTemperature touching_temperature(int k) const;  // collective
 
