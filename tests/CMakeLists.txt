@@ -96,14 +96,16 @@ set_tests_properties(ucs_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
 
 # The cutting scenario end to end on a tiny cut (tests/cli/cut.sh): outputs and the mean normal
 # force at 1 and 2 ranks (agreeing on an elastic block, within the measured seed scatter), the
-# force growing with the penetration, and force control holding its target.
-foreach(case ranks penetration force)
+# force growing with the penetration, force control holding its target, and checkpoints: a cut
+# stopped by SIGTERM and continued bit for bit, stopped and continued in every stage bit for bit
+# (2 ranks), and continued from 2 ranks on 1.
+foreach(case ranks penetration force restart restart_stages restart_ranks)
   add_test(NAME cut_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cut.sh ${case} $<TARGET_FILE:rockdem> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ROCKDEM_MPIEXEC_FLAGS})
   set_tests_properties(cut_${case} PROPERTIES TIMEOUT 300)
 endforeach()
-set_tests_properties(cut_ranks PROPERTIES PROCESSORS 2)
+set_tests_properties(cut_ranks cut_restart_stages cut_restart_ranks PROPERTIES PROCESSORS 2)
 
 # `rockdem gap` end to end on a 260-ball model, 2 seeds at 25 and 300 C (tests/cli/gap.sh): the
 # report's numbers are the cases' own, and a second run takes every case from the cache.

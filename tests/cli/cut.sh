@@ -18,12 +18,47 @@
 #   force       - 1 rank, force control (a servo on F_N, target 300 N): the MNF over the steady
 #                 window within 10 % of the target (measured: 306.5 N, sd 97 N over 1,787 samples)
 #                 at a mean penetration between 0 and the block's height (measured 1.6 mm).
+#   restart     - 1 rank: a cut stopped by SIGTERM in the middle of the cut (exit 75; `rockdem
+#                 info` names the stage in progress, the checkpoint's cutter rolls at its speed and
+#                 spin) and continued with --restart latest gives forces.csv, cracks.csv, the
+#                 snapshot indexes and every summary number (all but the wall times) bit for bit
+#                 as a run never stopped. Checkpoints take part in the trajectory (each makes the
+#                 run rebuild its neighbour lists on the next step), so that run writes its
+#                 periodic checkpoints at the stop's step N (checkpoint.every_steps = N), and so
+#                 does the continuation. Before it, a restart with another penetration is refused
+#                 (exit 2). Then the wall-time budget stops a run with exit code 75 too.
+#   restart_stages - 2 ranks, a quick genesis and a short cut, a checkpoint every 500 steps: a
+#                 run stopped (checkpoint.stop_after_writes, exit 75) inside each stage in turn,
+#                 the genesis, the relaxation after bonding, the settling with the top open and the
+#                 cut, and restarted each time with --restart latest, ends bit for bit as the run
+#                 never stopped with the same checkpoints.
+#   restart_ranks - a cut of the block whose bonds cannot break, on 2 ranks, continued on 1 rank
+#                 from its first checkpoint inside the cut (before the steady window): it finishes
+#                 and its MNF agrees with the 2-rank run's within 1 %. From the same state the two
+#                 rank counts part at round-off only: measured (seeds 1-4) +0.02, +0.01, +0.08 and -0.002 %, against
+#                 -3.5, -2.2, -1.9 and +2.1 % between whole runs on 1 and 2 ranks (whose geneses differ, see
+#                 ranks), so 1 % tells a continuation from another realisation.
 set -u
 case_=$1; rockdem=$2; mpiexec=$3; out=$4; src=$5; shift 5
 flags=("$@")
 cfg=$src/tests/cli/cut_tiny.toml
 fail() { echo "cut.sh $case_: $*"; exit 1; }
 mnf() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['per_cutter'][0]['mean_normal_force_N'])" "$1"; }
+stage_of() { "$rockdem" info --no-verify "$1" | sed -n 's/^  stage in progress: \([a-z0-9]*\);.*/\1/p'; }
+# The CSV files and snapshot indexes of folders $1 and $2 identical, and every summary.json number
+# but the wall times.
+same_run() {
+  for f in forces.csv cracks.csv timeseries.csv cut.md snapshots/cut.xdmf snapshots/cutter0.pvd; do
+    cmp "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
+  done
+  python3 - "$1/summary.json" "$2/summary.json" <<'PY' || fail "summary.json differs between $1 and $2"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+bad = [k for k in a if k not in ("genesis_seconds", "cut_seconds") and a[k] != b.get(k)]
+print(f"summary.json: {len(a) - 2} entries identical" if not bad else f"differ: {bad}")
+sys.exit(1 if bad or set(a) != set(b) else 0)
+PY
+}
 rm -rf "$out/cut_$case_"
 mkdir -p "$out/cut_$case_"
 o=$out/cut_$case_
@@ -83,6 +118,104 @@ c = json.load(open(sys.argv[1]))["per_cutter"][0]
 m, p = c["mean_normal_force_N"], c["mean_penetration_m"]
 print(f"force control, target 300 N: MNF {m:.4g} N (sd {c['normal']['sd_N']:.3g} N, {c['samples']} samples), mean penetration {p * 1e3:.3g} mm")
 sys.exit(0 if abs(m - 300) <= 30 and 0 < p < 0.015 else 1)
+PY
+  ;;
+restart)
+  # s: stopped by SIGTERM once the cut has written 1500 rows of forces.csv (of ~4100).
+  "$rockdem" run "$cfg" -o "$o/s" > "$o/s.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 1200); do [ -f "$o/s/forces.csv" ] && [ "$(wc -l < "$o/s/forces.csv")" -gt 1500 ] && break; sleep 0.1; done
+  kill -TERM $pid
+  wait $pid; rc=$?
+  [ $rc -eq 75 ] || { cat "$o/s.log"; fail "exit code $rc after SIGTERM, wanted 75"; }
+  grep -q "cutting: stopped on SIGTERM at step .* in stage 'cut'" "$o/s.log" || { cat "$o/s.log"; fail "no stop message"; }
+  last=$(ls "$o"/s/checkpoints/checkpoint_*.h5 | tail -1)
+  n=$(basename "$last" .h5); n=$((10#${n#checkpoint_}))
+  "$rockdem" info "$last" > "$o/info.txt" || fail "rockdem info refused $last"
+  grep -q "stage in progress: cut; finished: bond, genesis1, settle" "$o/info.txt" ||
+    { grep stage "$o/info.txt"; fail "rockdem info does not show the cut in progress"; }
+  # The cutter as the checkpoint holds it: rolling at 2 m/s with the spin v / R = 2 / 0.02 rad/s.
+  grep -q "cutter0 (mesh, .*velocity (2, 0, 0) m/s angular velocity (0, 100, 0) rad/s" "$o/info.txt" ||
+    { grep cutter0 "$o/info.txt"; fail "the checkpoint's cutter does not roll at 2 m/s, 100 rad/s"; }
+  echo "stopped inside the cut at step $n"
+  # Refused: a physics key changed.
+  "$rockdem" run "$cfg" -o "$o/s" --restart latest --set cut.penetration=0.003 > "$o/x.log" 2>&1; rc=$?
+  [ $rc -eq 2 ] && grep -q "cut.penetration: 0.002 in the checkpoint, 0.003 now" "$o/x.log" ||
+    { cat "$o/x.log"; fail "a changed cut.penetration was not refused (exit $rc)"; }
+  # a: never stopped, its checkpoints at N, 2N, ...; s goes on with the same schedule.
+  "$rockdem" run "$cfg" -o "$o/a" --set checkpoint.every_steps=$n > "$o/a.log" 2>&1 || { cat "$o/a.log"; fail "run a failed"; }
+  "$rockdem" run "$cfg" -o "$o/s" --restart latest --set checkpoint.every_steps=$n > "$o/r.log" 2>&1 ||
+    { cat "$o/r.log"; fail "the restart failed"; }
+  grep -q "restarting from $last inside stage 'cut' (3 stages finished" "$o/r.log" &&
+    grep -q "restored step $n (.*same partition" "$o/r.log" || { cat "$o/r.log"; fail "no restart lines"; }
+  same_run "$o/a" "$o/s"
+  # The wall-time budget stops a run the same way, wherever it is.
+  "$rockdem" run "$cfg" -o "$o/w" --set checkpoint.walltime_minutes=0.02 > "$o/w.log" 2>&1; rc=$?
+  [ $rc -eq 75 ] && grep -q "cutting: stopped on the wall-time budget" "$o/w.log" ||
+    { cat "$o/w.log"; fail "the wall-time budget: exit code $rc, wanted 75 and the stop message"; }
+  ;;
+restart_stages)
+  # A quick genesis, and the disc's front 5 mm into the block: enough for contacts and forces
+  # (what is checked does not depend on the block being at equilibrium).
+  short=(--set cut.length=0.012 --set pack.growth_stages=5 --set pack.settle_steps_max=1000
+         --set pack.servo_steps_max=4000 --set checkpoint.every_steps=500 --set checkpoint.keep=1000
+         --set checkpoint.fsync=false)
+  run2() { "$mpiexec" -n 2 "${flags[@]}" "$rockdem" run "$cfg" "${short[@]}" "$@"; }
+  run2 -o "$o/a" > "$o/a.log" 2>&1 || { cat "$o/a.log"; fail "run a failed"; }
+  mapfile -t cks < <(ls "$o"/a/checkpoints/checkpoint_*.h5)
+  steps=(); for f in "${cks[@]}"; do n=$(basename "$f" .h5); steps+=($((10#${n#checkpoint_}))); done
+  # The cut began at step0 (its first row is record_every = 10 steps later), after the bonding
+  # step, 500 steps of relaxing and 500 of settling: which of a's checkpoints lie in which stage.
+  step0=$(($(sed -n 2p "$o/a/forces.csv" | cut -d, -f1) - 10))
+  in_stage() {  # in_stage I: the stage of a's checkpoint I
+    local k=${steps[$1]}
+    if [ "$k" -le $((step0 - 1001)) ]; then echo genesis1; elif [ "$k" -le $((step0 - 500)) ]; then echo bond
+    elif [ "$k" -le "$step0" ]; then echo settle; else echo cut; fi
+  }
+  # B stops at the middle checkpoint of a's genesis, the one of the relaxation, the one of the
+  # settling and the middle one of the cut: K = a's checkpoints since the last stop.
+  stops=()
+  for want in genesis1 bond settle cut; do
+    idx=(); for i in "${!steps[@]}"; do [ "$(in_stage "$i")" = "$want" ] && idx+=("$i"); done
+    [ ${#idx[@]} -gt 0 ] || fail "run a wrote no checkpoint in stage $want"
+    stops+=("${idx[$((${#idx[@]} / 2))]}")
+  done
+  prev=-1; restart=()
+  for i in "${stops[@]}"; do
+    want=$(in_stage "$i")
+    run2 -o "$o/b" "${restart[@]}" --set checkpoint.stop_after_writes=$((i - prev)) > "$o/b_$want.log" 2>&1; rc=$?
+    [ $rc -eq 75 ] || { cat "$o/b_$want.log"; fail "the part stopping in $want: exit code $rc, wanted 75"; }
+    c=$(ls "$o"/b/checkpoints/checkpoint_*.h5 | tail -1)
+    [ "$(basename "$c")" = "$(basename "${cks[$i]}")" ] && [ "$(stage_of "$c")" = "$want" ] ||
+      fail "the part stopped at $c, in stage $(stage_of "$c"), not at ${cks[$i]} in $want"
+    echo "stopped in $want at $(basename "$c")"
+    prev=$i; restart=(--restart latest)
+  done
+  run2 -o "$o/b" --restart latest > "$o/b_end.log" 2>&1 || { cat "$o/b_end.log"; fail "the last part failed"; }
+  for want in genesis1 bond settle cut; do
+    grep -q "restarting from .* inside stage '$want'" "$o"/b_*.log || fail "no restart inside stage $want"
+  done
+  same_run "$o/a" "$o/b"
+  ;;
+restart_ranks)
+  strong=(--set bond.tensile_strength=1e11 --set bond.cohesion=1e11 --set checkpoint.every_steps=10000
+          --set checkpoint.keep=20 --set checkpoint.fsync=false)
+  "$mpiexec" -n 2 "${flags[@]}" "$rockdem" run "$cfg" -o "$o/a" "${strong[@]}" > "$o/a.log" 2>&1 ||
+    { cat "$o/a.log"; fail "run a failed"; }
+  c=""; for f in "$o"/a/checkpoints/checkpoint_*.h5; do [ "$(stage_of "$f")" = cut ] && { c=$f; break; }; done
+  [ -n "$c" ] || fail "no checkpoint inside the cut"
+  cp -r "$o/a" "$o/b"
+  "$rockdem" run "$cfg" -o "$o/b" "${strong[@]}" --restart "$o/b/checkpoints/$(basename "$c")" > "$o/b.log" 2>&1 ||
+    { cat "$o/b.log"; fail "the restart on 1 rank failed"; }
+  grep -q "written on 2 ranks, now 1, repartitioned with METIS" "$o/b.log" || { cat "$o/b.log"; fail "no repartition"; }
+  python3 - "$o/a/summary.json" "$o/b/summary.json" <<'PY' || fail "MNF on 1 rank after the restart"
+import json, sys
+TOL_RANKS = 0.01
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+m2, m1 = (s["per_cutter"][0]["mean_normal_force_N"] for s in (a, b))
+print(f"MNF on 2 ranks {m2:.5g} N, continued on 1 rank {m1:.5g} N: {100 * (m1 - m2) / m2:+.2f} % (tolerance {100 * TOL_RANKS:.0f} %)")
+ok = a["particles"] == b["particles"] and a["bonds_installed"] == b["bonds_installed"] and a["steps"] == b["steps"]
+sys.exit(0 if ok and abs(m1 - m2) <= TOL_RANKS * m2 else 1)
 PY
   ;;
 *) fail "unknown case" ;;

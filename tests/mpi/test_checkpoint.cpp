@@ -22,12 +22,14 @@
 
 #include <fmt/format.h>
 
+#include "core/cutter_profile.hpp"
 #include "core/rng.hpp"
 #include "io/checkpoint/checkpoint.hpp"
 #include "io/checkpoint/checkpointer.hpp"
 #include "io/checkpoint/stop_signal.hpp"
 #include "io/log.hpp"
 #include "scenarios/blocks/container.hpp"
+#include "scenarios/cutting/cutter_set.hpp"
 
 using namespace rockdem;
 namespace fs = std::filesystem;
@@ -324,6 +326,71 @@ TEST_CASE("a restart on the same rank count continues bit for bit", "[mpi][check
   CHECK(bitwise_equal(final_a, final_b));
   CHECK(bitwise_equal(engine_a, engine_b));
   CHECK(ma.bonds == mb.bonds);
+}
+
+TEST_CASE("a rolling cutter's pose, spin, load and force servo survive a checkpoint", "[mpi][checkpoint][cutting]") {
+  const Comm w = Comm::world();
+  TempDir dir("ckpt_cutter");
+  const std::string path = dir.file(checkpoint_file_name(70));
+  CutterProfile prof;
+  prof.diameter = 0.008;
+  prof.tip_width = 0.001;
+  prof.total_width = 0.003;
+  prof.ring_height = 0.002;
+  prof.edge_radius = 0.0002;
+  prof.segments_around = 48;
+  prof.segments_across = 9;
+  LinearTrack track;  // the rim 0.5 mm into the top layer of balls, rolling along +x
+  track.radius = 0.004;
+  track.speed = 0.5;
+  track.start = Vec3(-0.004, 0.0, 0.0105 + track.radius);
+  const MeshWall disc = MeshWall::make(make_cutter_mesh(prof), describe(prof));
+  const ServoParams servo{1.0, 0.2, 0.05};  // a target the balls do not reach: the servo moves
+  // Run A: 60 steps of the cut, a checkpoint (the servo's state beside it, as the scenario keeps
+  // it in its journal), 20 more.
+  std::unique_ptr<Container> box_a;
+  auto a = running_engine(w, box_a, 10);
+  CutterSet cut_a(*a, disc, {track}, 0.3, std::nullopt);
+  const double t0 = a->time();
+  std::vector<ScopedHook> hooks_a;
+  hooks_a.emplace_back(*a, HookPoint::kBeforeStep, "drive", cut_a.drive_hook(t0));
+  hooks_a.emplace_back(*a, HookPoint::kAfterForces, "servo", cut_a.force_servo_hook(servo));
+  a->run(60);
+  write_checkpoint(*a, meta_of(), path);
+  const CutterSet::ServoState servo_state = cut_a.servo_state();
+  const Wall saved = a->walls()[cut_a.wall(0)];
+  a->run(20);
+  // Run B: a fresh engine with the same walls, restored.
+  std::unique_ptr<Container> box_b;
+  auto b = make_engine(w, box_b, true);
+  CutterSet cut_b(*b, disc, {track}, 0.3, std::nullopt);
+  restore_checkpoint(*b, path);
+  cut_b.set_servo_state(servo_state);
+  const Wall restored = b->walls()[cut_b.wall(0)];
+  std::vector<ScopedHook> hooks_b;
+  hooks_b.emplace_back(*b, HookPoint::kBeforeStep, "drive", cut_b.drive_hook(t0));
+  hooks_b.emplace_back(*b, HookPoint::kAfterForces, "servo", cut_b.force_servo_hook(servo));
+  b->run(20);
+  const MeshWall& ms = std::get<MeshWall>(saved.shape);
+  const MeshWall& mr = std::get<MeshWall>(restored.shape);
+  CHECK(saved.contacts > 0);
+  CHECK(servo_state.height[0] != 0.0);
+  CHECK(cut_b.height_offset(0) == cut_a.height_offset(0));
+  CHECK(mr.position == ms.position);
+  CHECK(mr.orientation.coeffs() == ms.orientation.coeffs());
+  CHECK(mr.velocity == ms.velocity);
+  CHECK(mr.angular_velocity == ms.angular_velocity);
+  CHECK(mr.angular_velocity == Vec3(0.0, track.speed / track.radius, 0.0));  // rolling without slip
+  CHECK(restored.force == saved.force);
+  CHECK(restored.moment == saved.moment);
+  CHECK(restored.contacts == saved.contacts);
+  // On the same rank count the continuation is the same to the bit, cutter and balls.
+  const Wall& end_a = a->walls()[cut_a.wall(0)];
+  const Wall& end_b = b->walls()[cut_b.wall(0)];
+  CHECK(std::get<MeshWall>(end_b.shape).position == std::get<MeshWall>(end_a.shape).position);
+  CHECK(end_b.force == end_a.force);
+  CHECK(bitwise_equal(gather_state(*a), gather_state(*b)));
+  CHECK_THROWS_AS(cut_b.set_servo_state({{0.0, 0.0}, {0.0, 0.0}}), std::invalid_argument);
 }
 
 TEST_CASE("a restart with another mesh is refused, naming the wall and both meshes", "[mpi][checkpoint][mesh]") {
