@@ -6,6 +6,19 @@
 
 namespace rockdem {
 
+GenesisModuli read_genesis_moduli(Config& cfg, const EngineSettings& engine) {
+  GenesisModuli m;
+  m.fric = cfg.get_double("pack.fric", 0.0, Range::non_negative());
+  m.emod = cfg.get_double("pack.emod", engine.contact.emod, Range::positive());
+  m.for_emod = cfg.get_double("pack.genesis_for_emod", engine.contact.emod, Range::positive());
+  if (m.emod != m.for_emod && (m.fric != 0.0 || engine.motion.gravity.squaredNorm() != 0.0))
+    throw ConfigError(
+        fmt::format("{}: key 'pack.emod': a genesis modulus other than the material's needs a "
+                    "frictionless genesis without gravity (pack.fric = 0, gravity 0)",
+                    cfg.source()));
+  return m;
+}
+
 SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& box, const GenesisSetup& g,
                                  double material_emod, StageLog* stages)
     : ctx_(ctx), e_(e), box_(box), g_(g), log_(stages) {
@@ -13,6 +26,7 @@ SpecimenGenesis::SpecimenGenesis(RunContext& ctx, Engine& e, const Container& bo
   snaps_ = std::make_unique<SnapshotSeries>((ctx_.out / "snapshots").string(), "particles");
   if (log_ && log_->restarting()) {
     // The first genesis is finished (later ones come back through remake) or in progress.
+    snaps_->resume(ctx_.comm, log_->restart_step());
     genesis_settings_ = e_.settings();
     rec_ = std::make_unique<PackRecorder>(ctx_, e_, box_, log_->restart_step());
     if (!replay_finished(1)) run(material_emod);
