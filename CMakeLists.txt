@@ -122,7 +122,8 @@ if(ROCKDEM_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The embedded default scenario (`rockdem run` with no file) is examples/pack_specimen.toml.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/examples/pack_specimen.toml ROCKDEM_DEFAULT_CONFIG)
+# The embedded default scenario (`rockdem run` with no file): the main job, a small hot cut.
+set(ROCKDEM_DEFAULT_EXAMPLE examples/cut_small.toml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${ROCKDEM_DEFAULT_EXAMPLE} ROCKDEM_DEFAULT_CONFIG)
 configure_file(cmake/default_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scenarios/default_config.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/pack_specimen.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ROCKDEM_DEFAULT_EXAMPLE})

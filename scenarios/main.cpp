@@ -32,8 +32,9 @@ namespace {
 int run_command(const Comm& comm, const std::string& file, const std::vector<std::string>& sets,
                 const std::string& output_override, const std::string& command_line, const std::string& restart,
                 const std::string& force_scenario = {}) {
-  Config cfg = file.empty() ? Config::from_string(kDefaultConfig, "<embedded default: examples/pack_specimen.toml>")
-                            : Config::from_file(file);
+  Config cfg = file.empty()
+                   ? Config::from_string(kDefaultConfig, fmt::format("<embedded default: {}>", kDefaultConfigName))
+                   : Config::from_file(file);
   for (const auto& s : sets) cfg.set(s);
   if (!force_scenario.empty()) cfg.set("run.scenario=" + force_scenario);
   const std::string scenario = cfg.get_string("run.scenario", "pack");
@@ -117,9 +118,9 @@ int main(int argc, char** argv) {
       fmt::format("rockdem {} - MPI-parallel bonded-particle DEM for thermo-mechanical rock cutting", kVersion)};
   app.set_version_flag("--version", fmt::format("rockdem {} ({})", kVersion, kGitRevision));
   app.require_subcommand(1);
-  auto* run = app.add_subcommand("run",
-                                 "Run a scenario described by a TOML file (default: the embedded "
-                                 "pack-and-settle specimen, examples/pack_specimen.toml)");
+  auto* run = app.add_subcommand("run", fmt::format("Run a scenario described by a TOML file (default: the embedded "
+                                                    "main job, a small hot cut: {})",
+                                                    kDefaultConfigName));
   std::string file, output;
   std::vector<std::string> sets;
   bool quiet = false;
