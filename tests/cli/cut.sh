@@ -110,7 +110,8 @@ sys.exit(0 if f1 > 0 and f2 > 1.5 * f1 else 1)
 PY
   ;;
 force)
-  "$rockdem" run "$cfg" --set 'cut.control="force"' --set cut.normal_force=300 -o "$o/force" > "$o/force.log" 2>&1 ||
+  "$rockdem" run "$cfg" --set 'cut.control="force"' --set cut.normal_force=300 --set cut.penetration=1e-3 \
+    --set cut.force_servo_vmax=0.2 -o "$o/force" > "$o/force.log" 2>&1 ||
     { rc=$?; cat "$o/force.log"; fail "exit code $rc"; }
   python3 - "$o/force/summary.json" <<'PY' || fail "the servo misses its target"
 import json, sys

@@ -13,10 +13,11 @@ using namespace rockdem;
 
 namespace {
 
-constexpr int kN = 8;             // lattice sites per side
-constexpr double kA = 4.0e-3;     // spacing [m]
-constexpr double kL = kN * kA;    // box side [m]
-constexpr long kLooseGid = 9999;  // a ball dropped on the surface
+constexpr int kN = 8;                 // lattice sites per side
+constexpr double kA = 4.0e-3;         // spacing [m]
+constexpr double kL = kN * kA;        // box side [m]
+constexpr long kLooseGid = 9999;      // a ball dropped on the surface
+constexpr double kLooseZ = 1.5 * kL;  // its centre [m]
 
 EngineSettings block_settings() {
   EngineSettings s;
@@ -26,15 +27,15 @@ EngineSettings block_settings() {
   return s;
 }
 
-// Adds the lattice (box corner at (-L/2, -L/2, 0)), and on rank 0 one ball resting far above
-// the top layer when `loose`.
+// Adds the lattice (box corner at (-L/2, -L/2, 0); the box is twice as tall, its upper half
+// empty), and on rank 0 one ball lying loose far above the top layer when `loose`.
 void fill(Engine& e, bool loose) {
   const Vec3 shift(-0.5 * kL, -0.5 * kL, 0.0);
   rockdem_test::for_each_lattice_site(e.comm(), kN, kA, [&](long g, Vec3 x, double r, int) {
     e.particles().add_owned(g, x + shift, r, 2650.0);
   });
   if (loose && e.comm().rank == 0)
-    e.particles().add_owned(kLooseGid, Vec3(0.1 * kA, 0.2 * kA, 0.9 * kL), 0.5 * kA, 2650.0);
+    e.particles().add_owned(kLooseGid, Vec3(0.1 * kA, 0.2 * kA, kLooseZ), 0.5 * kA, 2650.0);
 }
 
 // The range of the top layer's ball tops, over every site.
@@ -60,7 +61,7 @@ TEST_CASE("the block's surface is the top layer's, whatever lies loose on it", "
   const auto [lo, hi] = top_layer_range();
   for (const bool loose : {false, true}) {
     Engine e(Comm::world(), block_settings());
-    Container box(e, Container::Shape::kBox, Vec3(kL, kL, kL), 0.0);
+    Container box(e, Container::Shape::kBox, Vec3(kL, kL, 2.0 * kL), 0.0);
     e.set_domain(box.bounding_box(1e-3));
     fill(e, loose);
     e.initialize();
@@ -71,7 +72,7 @@ TEST_CASE("the block's surface is the top layer's, whatever lies loose on it", "
     CHECK(s <= hi);
   }
   // The highest ball top, which the loose ball sets, is far outside that range.
-  CHECK(0.9 * kL + 0.5 * kA > hi + kA);
+  CHECK(kLooseZ + 0.5 * kA > hi + kA);
 }
 
 TEST_CASE("the block's base layer is held still, the same balls on any rank count", "[mpi][cutting]") {
