@@ -1,0 +1,17 @@
+#pragma once
+// How the cutters' heat reaches the rock (cut.heating; docs/cutting.md, "Heat: the three
+// readings"):
+//   conduction: the cutters are fixed-temperature walls conducting into the balls they touch,
+//               in real time during the cut (reading (a); no heat without cutter.temperature_C);
+//   zone:       a heated zone prescribed along every track and its thermal strains applied
+//               before the cut (reading (c), scenarios/cutting/heated_zone.hpp).
+#include "io/config.hpp"
+
+namespace rockdem {
+
+enum class CutHeating { kConduction, kZone };
+
+CutHeating read_cut_heating(Config& cfg);
+const char* cut_heating_name(CutHeating h);
+
+}  // namespace rockdem
