@@ -31,9 +31,11 @@
 #include "scenarios/cutting/chips.hpp"
 #include "scenarios/cutting/csm_estimate.hpp"
 #include "scenarios/cutting/cut_config.hpp"
+#include "scenarios/cutting/cut_heating.hpp"
 #include "scenarios/cutting/cut_position.hpp"
 #include "scenarios/cutting/cut_statistics.hpp"
 #include "scenarios/cutting/cutter_set.hpp"
+#include "scenarios/cutting/heated_zone.hpp"
 #include "scenarios/cutting/rock_block.hpp"
 #include "scenarios/cutting/study_cuts.hpp"
 
@@ -265,6 +267,20 @@ Json chips_json(const ChipSummary& c) {
 
 }  // namespace
 
+// Stage "zone" (reading (c)): the heated zone along the tracks and its strains, before the cut.
+// It writes no checkpoint of its own: a run stopped inside it resumes from the settling's.
+Json heat_zone_stage(Engine& e, const std::vector<LinearTrack>& tracks, double surface, const HeatedZoneSettings& z,
+                     StageLog& stages) {
+  if (const Json* done = stages.finished("zone")) return *done;
+  std::vector<double> ys;
+  for (const LinearTrack& t : tracks) ys.push_back(t.start.y());
+  stages.begin("zone");
+  const HeatedZoneOutcome o = apply_heated_zone(e, ys, surface, z);
+  Json j = heated_zone_json(o, z);
+  stages.finish("zone", j);
+  return j;
+}
+
 int run_cutting(RunContext& ctx) {
   const CuttingSetup s = read_cutting_setup(ctx.cfg, ctx.seed);
   const CutSettings& c = s.cut;
@@ -274,6 +290,10 @@ int run_cutting(RunContext& ctx) {
   if (c.penetration >= radius)
     throw ConfigError(
         fmt::format("key 'cut.penetration' = {}: must be below the cutter radius {}", c.penetration, radius));
+  const CutHeating heating = read_cut_heating(ctx.cfg);
+  std::optional<HeatedZoneSettings> zone;
+  if (heating == CutHeating::kZone)
+    zone = read_heated_zone_settings(ctx.cfg, s.spec.temperature, s.cutter.temperature, s.cutter.profile.tip_width);
   StageLog stages(ctx, "cutting", read_checkpoint_settings(ctx.cfg, ctx.out));
   const ScenarioRun run(ctx, "cutting");
   CsvWriter& forces = stages.csv("forces.csv", force_columns(c.cutters));
@@ -297,8 +317,11 @@ int run_cutting(RunContext& ctx) {
   // The cutters, their tracks and their drive. A restart inside the cut makes them before the
   // engine is restored: its checkpoint holds them among its walls.
   const std::vector<LinearTrack> tracks = cut_tracks(c, radius, b.entry_x, b.surface, s.spec.radius_max);
-  CutterSet cutters(e, proto, tracks, s.cutter.fric, s.cutter.temperature);
-  if (s.cutter.temperature && e.settings().thermal.couple_every == 0) e.set_thermal_coupling(1);
+  const Json zone_result = zone ? heat_zone_stage(e, tracks, b.surface, *zone, stages) : Json(nullptr);
+  // Under reading (c) the heat is in the rock already: the cutters conduct nothing.
+  const bool conducting = heating == CutHeating::kConduction && s.cutter.temperature.has_value();
+  CutterSet cutters(e, proto, tracks, s.cutter.fric, conducting ? s.cutter.temperature : std::nullopt);
+  if (conducting && e.settings().thermal.couple_every == 0) e.set_thermal_coupling(1);
   CutPosition pos;
   const bool resumed = stages.resuming("cut");
   if (resumed) {
@@ -323,9 +346,11 @@ int run_cutting(RunContext& ctx) {
       "{:.4g} mm, confinement {:.3g} MPa, {}{}; about {} steps of {:.3e} s",
       c.cutters, radius * 1e3, c.spacing * 1e3, c.penetration * 1e3, c.speed, c.length * 1e3, c.confinement / 1e6,
       c.force_control ? fmt::format("force control at F_N = {:.4g} kN, ", c.normal_force / 1e3) : std::string(),
-      s.cutter.temperature ? fmt::format("tip at {:.0f} C (real-time conduction, thermal.couple_every = {})",
-                                         *s.cutter.temperature - kZeroC, e.settings().thermal.couple_every)
-                           : std::string("no heat"),
+      conducting ? fmt::format("tip at {:.0f} C (real-time conduction, thermal.couple_every = {})",
+                               *s.cutter.temperature - kZeroC, e.settings().thermal.couple_every)
+      : zone     ? fmt::format("tip at {:.0f} C as a heated zone along the tracks (reading (c), t_h = {:.4g} s)",
+                               *s.cutter.temperature - kZeroC, zone->time)
+                 : std::string("no heat"),
       steps_estimate, e.dt());
 
   // The cut (after a restart, its part from the checkpoint on: timing and progress).
@@ -467,7 +492,7 @@ int run_cutting(RunContext& ctx) {
           {"speed_m_s", c.speed},
           {"length_m", c.length},
           {"tip_temperature_C", s.cutter.temperature ? Json(*s.cutter.temperature - kZeroC) : Json(nullptr)},
-          {"touching_temperature_max_C", s.cutter.temperature ? Json(rec.touch_max() - kZeroC) : Json(nullptr)},
+          {"touching_temperature_max_C", conducting ? Json(rec.touch_max() - kZeroC) : Json(nullptr)},
           {"mass_scale", s.mass_scale},
           {"dt_s", e.dt()},
           {"steps", cut_steps},
@@ -475,6 +500,8 @@ int run_cutting(RunContext& ctx) {
           {"per_cutter", per},
           {"csm", csm_json(csm)},
           {"study_table6_same_P_S", study_cuts_json(c.penetration, c.spacing)},
+          {"heating", cut_heating_name(heating)},
+          {"heated_zone", zone_result},
           {"csm_input", {{"ucs_Pa", ci.ucs}, {"tensile_Pa", ci.tensile}, {"C", ci.constant}, {"psi", ci.psi}}},
           {"broken_tension", broken_t},
           {"broken_shear", broken_s},

@@ -27,6 +27,10 @@
 #                 periodic checkpoints at the stop's step N (checkpoint.every_steps = N), and so
 #                 does the continuation. Before it, a restart with another penetration is refused
 #                 (exit 2). Then the wall-time budget stops a run with exit code 75 too.
+#   zone        - 1 rank, reading (c): a 600 C tip as a heated zone held for t_h = 20 s
+#                 (L = 2 sqrt(kappa t_h) = 4.4 mm) before the cut. The zone heats balls (some,
+#                 not all: L is a few balls' depth), none beyond the tip nor below the rock's
+#                 25 C; the cutters conduct nothing during the cut; the cut runs to its end.
 #   restart_stages - 2 ranks, a quick genesis and a short cut, a checkpoint every 500 steps: a
 #                 run stopped (checkpoint.stop_after_writes, exit 75) inside each stage in turn,
 #                 the genesis, the relaxation after bonding, the settling with the top open and the
@@ -119,6 +123,21 @@ c = json.load(open(sys.argv[1]))["per_cutter"][0]
 m, p = c["mean_normal_force_N"], c["mean_penetration_m"]
 print(f"force control, target 300 N: MNF {m:.4g} N (sd {c['normal']['sd_N']:.3g} N, {c['samples']} samples), mean penetration {p * 1e3:.3g} mm")
 sys.exit(0 if abs(m - 300) <= 30 and 0 < p < 0.015 else 1)
+PY
+  ;;
+zone)
+  "$rockdem" run "$cfg" --set cutter.temperature_C=600 --set 'cut.heating="zone"' --set cut.zone_time=20 \
+    -o "$o/zone" > "$o/zone.log" 2>&1 || { rc=$?; cat "$o/zone.log"; fail "exit code $rc"; }
+  python3 - "$o/zone/summary.json" <<'PY' || fail "the heated zone"
+import json, sys
+s = json.load(open(sys.argv[1]))
+z = s["heated_zone"]
+print(f"heating {s['heating']}: {z['heated_balls']} of {s['particles']} balls heated, T_max {z['T_max_K'] - 273.15:.1f} C, "
+      f"mean over them {z['T_mean_heated_K'] - 273.15:.1f} C; MNF {s['per_cutter'][0]['mean_normal_force_N']:.4g} N")
+ok = s["heating"] == "zone" and 0 < z["heated_balls"] < s["particles"]
+ok = ok and 298.15 < z["T_max_K"] <= 873.15 and z["T_mean_heated_K"] > 299.15
+ok = ok and s["touching_temperature_max_C"] is None and s["per_cutter"][0]["samples"] > 100
+sys.exit(0 if ok else 1)
 PY
   ;;
 restart)
