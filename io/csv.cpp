@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -88,6 +89,37 @@ void CsvWriter::row(const std::vector<double>& values) {
   std::fputs(line.c_str(), f_);
   std::fflush(f_);
   ++rows_;
+}
+
+std::size_t CsvTable::column(const std::string& name) const {
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (columns[k] == name) return k;
+  throw std::runtime_error(fmt::format("CSV table has no column '{}'", name));
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open for reading", path));
+  CsvTable t;
+  std::string line, cell;
+  if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: empty, no header", path));
+  for (std::istringstream head(line); std::getline(head, cell, ',');) t.columns.push_back(cell);
+  long number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::vector<double> row;
+    for (std::istringstream cells(line); std::getline(cells, cell, ',');) {
+      char* end = nullptr;
+      row.push_back(std::strtod(cell.c_str(), &end));
+      if (end == cell.c_str()) throw std::runtime_error(fmt::format("{}:{}: '{}' is not a number", path, number, cell));
+    }
+    if (row.size() != t.columns.size())
+      throw std::runtime_error(
+          fmt::format("{}:{}: {} values for {} columns", path, number, row.size(), t.columns.size()));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
 }
 
 }  // namespace rockdem

@@ -35,4 +35,15 @@ class CsvWriter {
   std::vector<std::string> columns_;
 };
 
+// A CSV file of numbers as CsvWriter writes it, read back whole (a run's own output, for the
+// summaries made at its end). Throws std::runtime_error naming the file when it cannot be
+// read or a row has the wrong number of values.
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  // Index of the named column; throws std::runtime_error when there is none.
+  std::size_t column(const std::string& name) const;
+};
+CsvTable read_csv(const std::string& path);
+
 }  // namespace rockdem

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include <fmt/format.h>
@@ -23,12 +24,14 @@
 #include "io/snapshot.hpp"
 #include "io/stl.hpp"
 #include "parallel/bond_clusters.hpp"
+#include "scenarios/blocks/fabric_report.hpp"
 #include "scenarios/blocks/loading_test.hpp"
 #include "scenarios/blocks/progress.hpp"
 #include "scenarios/blocks/scenario_run.hpp"
 #include "scenarios/blocks/specimen_genesis.hpp"
 #include "scenarios/blocks/stage_log.hpp"
 #include "scenarios/cutting/chips.hpp"
+#include "scenarios/cutting/crack_section.hpp"
 #include "scenarios/cutting/csm_estimate.hpp"
 #include "scenarios/cutting/cut_config.hpp"
 #include "scenarios/cutting/cut_heating.hpp"
@@ -265,6 +268,14 @@ Json chips_json(const ChipSummary& c) {
           {"crushed_volume_m3", c.crushed_volume}};
 }
 
+// The cut's breaks (cracks.csv, read back on the root: it holds those before a restart too) in
+// the section; every rank gets the root's result.
+CrackSection cut_crack_section(const RunContext& ctx, const CrackSectionSettings& cs, double t0) {
+  std::vector<CrackPoint> points;
+  if (ctx.comm.root()) points = crack_points_since(read_csv((ctx.out / "cracks.csv").string()), t0);
+  return crack_section(points, cs);  // only the root's is written
+}
+
 }  // namespace
 
 // Stage "zone" (reading (c)): the heated zone along the tracks and its strains, before the cut.
@@ -417,6 +428,25 @@ int run_cutting(RunContext& ctx) {
   const BondClusters clusters = find_bond_clusters(e.particles(), e.pairs(), e.comm());
   const ChipSummary chips = summarize_chips(clusters, b.porosity);
   const Window w = steady_window(block.length(), radius, c.penetration);
+  // The section across the tracks (Fig. 15) and the fabric (Figs. 16-17): the rock the cutter
+  // centres passed over in the steady window, after the cut.
+  CrackSectionSettings cs;
+  cs.x_from = b.entry_x + w.from;
+  cs.x_to = b.entry_x + w.to;
+  cs.surface = b.surface;
+  for (const LinearTrack& t : tracks) cs.track_y.push_back(t.start.y());
+  cs.spacing = c.spacing;
+  cs.tip_width = s.cutter.profile.tip_width;
+  cs.y_from = block.y_low();
+  cs.y_to = block.y_low() + block.width();
+  cs.strip = 2.0 * s.spec.radius_max;
+  const CrackSection section = cut_crack_section(ctx, cs, t0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const ContactFabric fabric = global_contact_fabric(e, Vec3(cs.x_from, -inf, -inf), Vec3(cs.x_to, inf, inf));
+  {
+    CsvWriter fab((ctx.out / "fabric.csv").string(), fabric_columns(), ctx.comm.root());
+    write_fabric_rows(fabric, fab);
+  }
   // The penetration the energies and the CSM estimate are for: the set one, or under force
   // control the mean over the window (and over the cutters for the CSM estimate).
   std::vector<double> pen(static_cast<std::size_t>(cutters.size()));
@@ -484,6 +514,7 @@ int run_cutting(RunContext& ctx) {
           {"lateral_stress_before_cut_Pa", b.lateral_stress},
           {"cutters", c.cutters},
           {"cutter_radius_m", radius},
+          {"cutter_tip_width_m", s.cutter.profile.tip_width},
           {"cutter_mesh", proto.geometry->source()},
           {"spacing_m", c.spacing},
           {"penetration_m", c.penetration},
@@ -496,6 +527,7 @@ int run_cutting(RunContext& ctx) {
           {"mass_scale", s.mass_scale},
           {"dt_s", e.dt()},
           {"steps", cut_steps},
+          {"cut_start_time_s", t0},
           {"steady_window_m", {w.from, w.to}},
           {"per_cutter", per},
           {"csm", csm_json(csm)},
@@ -507,12 +539,17 @@ int run_cutting(RunContext& ctx) {
           {"broken_shear", broken_s},
           {"chips", chips_json(chips)},
           {"specific_energy_B_J_m3", se_b},
+          {"crack_section", crack_section_json(section, cs)},
+          {"fabric", contact_fabric_json(fabric)},
           {"genesis_seconds", b.genesis_seconds},
           {"cut_seconds", cut_seconds},
           {"ranks", ctx.comm.size}};
   run.write_json("summary.json", js);
-  run.write_text("cut.md", "# Linear cut\n\n" + table);
+  run.write_text("cut.md", "# Linear cut\n\n" + table + "\n## Cracks in the section across the tracks\n\n" +
+                               crack_section_markdown(section));
   run.plot("plot_cut.py", "forces.png");
+  run.plot("plot_cut_section.py", "crack_section.png");
+  run.plot("plot_fabric.py", "fabric.png");
   return run.finish();
 }
 

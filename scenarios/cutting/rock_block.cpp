@@ -60,6 +60,7 @@ double RockBlock::surface_height() const {
 
 double RockBlock::length() const { return plane(1).point.x() - plane(0).point.x(); }
 double RockBlock::width() const { return plane(3).point.y() - plane(2).point.y(); }
+double RockBlock::y_low() const { return plane(2).point.y(); }
 double RockBlock::entry_x() const { return plane(0).point.x(); }
 
 double RockBlock::face_area(int k, double height) const { return (k < 2 ? width() : length()) * height; }

@@ -29,6 +29,7 @@ class RockBlock {
   double length() const;
   double width() const;
   double entry_x() const;  // the entry face, where the cut starts (the x-low wall)
+  double y_low() const;    // the y-low side wall (the block spans y_low + [0, width])
   // Mean compressive stress on the lateral walls over the faces up to `height` [Pa].
   double lateral_stress(double height) const;
   // A controller for HookPoint::kAfterForces: the lateral walls servoed to sp.target over

@@ -4,7 +4,8 @@
 #   ranks       - 1 and 2 ranks: exit 0, summary.json, forces.csv, cracks.csv, the snapshots and
 #                 the cutter's .pvd, a positive mean normal force (MNF) over the steady window;
 #                 then the same with bonds that cannot break, whose MNF must agree on 1 and 2
-#                 ranks within 10 %. The genesis on 2 ranks sums in another order, so its block is
+#                 ranks within 10 %; the crack section's counts and deepest break as counted here
+#                 from cracks.csv, and fabric.csv. The genesis on 2 ranks sums in another order, so its block is
 #                 another realisation (a few bonds differ) and the MNF differs by about the seed
 #                 scatter. Measured on the elastic block (p = 2 mm): seeds 1-5 on 1 rank give
 #                 12.9-16.5 kN (sd 9.0 % of the mean), 1 vs 2 ranks differ by +3.6, +1.0, +2.1 and
@@ -78,12 +79,12 @@ ranks)
   done
   grep -A4 "steady window" "$o/weak_np1.log"
   for d in weak_np1 weak_np2; do
-    for f in summary.json forces.csv cracks.csv timing.txt snapshots/cut.xdmf snapshots/cutter0.pvd; do
+    for f in summary.json forces.csv cracks.csv fabric.csv timing.txt snapshots/cut.xdmf snapshots/cutter0.pvd; do
       [ -s "$o/$d/$f" ] || fail "$d: $f missing"
     done
   done
-  python3 - "$o" <<'PY' || fail "MNF"
-import json, sys
+  python3 - "$o" <<'PY' || fail "MNF, crack section or fabric"
+import csv, json, sys
 def load(name):
     return json.load(open(f"{sys.argv[1]}/{name}/summary.json"))
 ok = True
@@ -97,6 +98,21 @@ for b, tol in (("weak", None), ("strong", 0.10)):
     ok = ok and one["per_cutter"][0]["samples"] > 100 and one["csm"]["normal_force_N"] > 0
     if tol is not None:
         ok = ok and abs(m2 - m1) <= tol * m1
+# The crack section against a count of cracks.csv made here, and the fabric's trace.
+for name in ("weak_np1", "weak_np2"):
+    s = load(name)
+    sec, fab = s["crack_section"], s["fabric"]
+    x0, x1 = sec["x_band_m"]
+    rows = [r for r in csv.DictReader(open(f"{sys.argv[1]}/{name}/cracks.csv"))
+            if float(r["time"]) >= s["cut_start_time_s"] and x0 <= float(r["x"]) <= x1]
+    deepest = max([0.0] + [sec["surface_m"] - float(r["z"]) for r in rows])
+    print(f"{name}: {len(rows)} breaks in the section (strips: {sum(sec['strip_breaks'])}), deepest "
+          f"{deepest * 1e3:.3f} mm (strips: {max(sec['strip_deepest_m']) * 1e3:.3f}); fabric of "
+          f"{fab['compressive_contacts']} contacts, principal {fab['principal']}")
+    ok = ok and len(rows) > 0 and sum(sec["strip_breaks"]) == len(rows)
+    ok = ok and abs(max(sec["strip_deepest_m"]) - deepest) < 1e-8
+    ok = ok and sec["cutters"][0]["breaks"] <= len(rows) and sec["cutters"][0]["max_depth_m"] <= deepest + 1e-8
+    ok = ok and fab["compressive_contacts"] > 0 and abs(sum(fab["principal"]) - 1.0) < 1e-9
 sys.exit(0 if ok else 1)
 PY
   ;;
