@@ -12,15 +12,17 @@
 
 namespace rockdem {
 
-enum class Phase : int { kNeigh, kContact, kHeat, kIntegrate, kComm, kControl, kOutput, kOther, kCount };
+enum class Phase : int { kNeigh, kContact, kWalls, kHeat, kIntegrate, kComm, kControl, kOutput, kOther, kCount };
 
 inline constexpr int kPhaseCount = static_cast<int>(Phase::kCount);
 
+// kWalls: the ball-wall contacts (planes, cylinders and meshes such as the cutters), so that a
+// mesh's cost shows apart from the ball-ball contacts and bonds (kContact).
 // kControl: the step hooks (scenario controllers such as wall servos); kOutput: snapshots,
 // checkpoints and CSV rows written by scenarios; kOther: everything else (setup, scenario
 // logic between steps, statistics).
-inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{"Neigh", "Contact+Bond", "Heat",   "Integrate",
-                                                                       "Comm",  "Control",      "Output", "Other"};
+inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
+    "Neigh", "Contact+Bond", "Walls", "Heat", "Integrate", "Comm", "Control", "Output", "Other"};
 
 class PhaseTimers {
  public:

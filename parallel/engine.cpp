@@ -268,7 +268,10 @@ void Engine::compute_forces(double pipe_inv_eta) {
     breaks_[k].time = st_.time + st_.dt;
     (breaks_[k].mode == BondStatus::kTension ? st_.broken_tension : st_.broken_shear) += 1;
   }
+  const Phase caller = timers_.current();
+  timers_.next(Phase::kWalls);
   compute_wall_forces(p_, wpairs_, walls_, s_.contact, st_.dt, loads_);
+  timers_.next(caller);
 }
 
 void Engine::run(long steps, const std::function<void(long)>& after_step) {
