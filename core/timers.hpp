@@ -21,8 +21,9 @@ inline constexpr int kPhaseCount = static_cast<int>(Phase::kCount);
 // kControl: the step hooks (scenario controllers such as wall servos); kOutput: snapshots,
 // checkpoints and CSV rows written by scenarios; kOther: everything else (setup, scenario
 // logic between steps, statistics).
-inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{
-    "Neigh", "Contact+Bond", "Walls", "Heat", "Integrate", "Comm", "Control", "Output", "Other"};
+inline constexpr std::array<std::string_view, kPhaseCount> kPhaseNames{"Neigh",   "Contact+Bond", "Walls",
+                                                                       "Heat",    "Integrate",    "Comm",
+                                                                       "Control", "Output",       "Other"};
 
 class PhaseTimers {
  public:

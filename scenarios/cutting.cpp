@@ -37,6 +37,7 @@
 #include "scenarios/cutting/cut_heating.hpp"
 #include "scenarios/cutting/cut_position.hpp"
 #include "scenarios/cutting/cut_statistics.hpp"
+#include "scenarios/cutting/cutter_dwell.hpp"
 #include "scenarios/cutting/cutter_set.hpp"
 #include "scenarios/cutting/heated_zone.hpp"
 #include "scenarios/cutting/rock_block.hpp"
@@ -292,6 +293,23 @@ Json heat_zone_stage(Engine& e, const std::vector<LinearTrack>& tracks, double s
   return j;
 }
 
+// Stage "dwell" (reading (b)): the cutters resting on the rock before the cut, at the travel
+// asked for or the middle of the steady window. Like "zone" it writes no checkpoint of its own.
+Json dwell_stage(Engine& e, CutterSet& cutters, const BlockState& b, double block_length, const CutSettings& c,
+                 CutterDwellSettings d, StageLog& stages) {
+  if (const Json* done = stages.finished("dwell")) return *done;
+  const Window w = steady_window(block_length, cutters.track(0).radius, c.penetration);
+  if (!d.travel) d.travel = 0.5 * (w.from + w.to);
+  // The centres start at travel start.x - entry_x (cut_tracks) and move at the cutting speed.
+  const double t_pose = (*d.travel - (cutters.track(0).start.x() - b.entry_x)) / c.speed;
+  stages.begin("dwell");
+  // The tracks hold the tips at the penetration: raised by penetration - depth.
+  const CutterDwellOutcome o = dwell_cutters(e, cutters, t_pose, c.penetration - d.depth, d);
+  Json j = cutter_dwell_json(o, d);
+  stages.finish("dwell", j);
+  return j;
+}
+
 int run_cutting(RunContext& ctx) {
   const CuttingSetup s = read_cutting_setup(ctx.cfg, ctx.seed);
   const CutSettings& c = s.cut;
@@ -305,6 +323,9 @@ int run_cutting(RunContext& ctx) {
   std::optional<HeatedZoneSettings> zone;
   if (heating == CutHeating::kZone)
     zone = read_heated_zone_settings(ctx.cfg, s.spec.temperature, s.cutter.temperature, s.cutter.profile.tip_width);
+  std::optional<CutterDwellSettings> dwell;
+  if (heating == CutHeating::kDwell)
+    dwell = read_cutter_dwell_settings(ctx.cfg, s.spec.temperature, s.cutter.temperature, s.spec.radius_min);
   StageLog stages(ctx, "cutting", read_checkpoint_settings(ctx.cfg, ctx.out));
   const ScenarioRun run(ctx, "cutting");
   CsvWriter& forces = stages.csv("forces.csv", force_columns(c.cutters));
@@ -330,8 +351,9 @@ int run_cutting(RunContext& ctx) {
   const std::vector<LinearTrack> tracks = cut_tracks(c, radius, b.entry_x, b.surface, s.spec.radius_max);
   const Json zone_result = zone ? heat_zone_stage(e, tracks, b.surface, *zone, stages) : Json(nullptr);
   // Under reading (c) the heat is in the rock already: the cutters conduct nothing.
-  const bool conducting = heating == CutHeating::kConduction && s.cutter.temperature.has_value();
+  const bool conducting = heating != CutHeating::kZone && s.cutter.temperature.has_value();
   CutterSet cutters(e, proto, tracks, s.cutter.fric, conducting ? s.cutter.temperature : std::nullopt);
+  const Json dwell_result = dwell ? dwell_stage(e, cutters, b, block.length(), c, *dwell, stages) : Json(nullptr);
   if (conducting && e.settings().thermal.couple_every == 0) e.set_thermal_coupling(1);
   CutPosition pos;
   const bool resumed = stages.resuming("cut");
@@ -357,8 +379,10 @@ int run_cutting(RunContext& ctx) {
       "{:.4g} mm, confinement {:.3g} MPa, {}{}; about {} steps of {:.3e} s",
       c.cutters, radius * 1e3, c.spacing * 1e3, c.penetration * 1e3, c.speed, c.length * 1e3, c.confinement / 1e6,
       c.force_control ? fmt::format("force control at F_N = {:.4g} kN, ", c.normal_force / 1e3) : std::string(),
-      conducting ? fmt::format("tip at {:.0f} C (real-time conduction, thermal.couple_every = {})",
-                               *s.cutter.temperature - kZeroC, e.settings().thermal.couple_every)
+      conducting ? fmt::format("tip at {:.0f} C ({}real-time conduction, thermal.couple_every = {})",
+                               *s.cutter.temperature - kZeroC,
+                               dwell ? fmt::format("a dwell of {:.4g} s, then ", dwell->time) : std::string(),
+                               e.settings().thermal.couple_every)
       : zone     ? fmt::format("tip at {:.0f} C as a heated zone along the tracks (reading (c), t_h = {:.4g} s)",
                                *s.cutter.temperature - kZeroC, zone->time)
                  : std::string("no heat"),
@@ -534,6 +558,7 @@ int run_cutting(RunContext& ctx) {
           {"study_table6_same_P_S", study_cuts_json(c.penetration, c.spacing)},
           {"heating", cut_heating_name(heating)},
           {"heated_zone", zone_result},
+          {"dwell", dwell_result},
           {"csm_input", {{"ucs_Pa", ci.ucs}, {"tensile_Pa", ci.tensile}, {"C", ci.constant}, {"psi", ci.psi}}},
           {"broken_tension", broken_t},
           {"broken_shear", broken_s},

@@ -97,10 +97,10 @@ set_tests_properties(ucs_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
 # The cutting scenario end to end on a tiny cut (tests/cli/cut.sh): outputs and the mean normal
 # force at 1 and 2 ranks (agreeing on an elastic block, within the measured seed scatter), the
 # force growing with the penetration, force control holding its target, the heated zone of
-# reading (c) before a cut, and checkpoints: a cut
+# reading (c) and the dwell of reading (b) before a cut, and checkpoints: a cut
 # stopped by SIGTERM and continued bit for bit, stopped and continued in every stage bit for bit
 # (2 ranks), and continued from 2 ranks on 1.
-foreach(case ranks penetration force zone restart restart_stages restart_ranks)
+foreach(case ranks penetration force zone dwell restart restart_stages restart_ranks)
   add_test(NAME cut_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cut.sh ${case} $<TARGET_FILE:rockdem> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ROCKDEM_MPIEXEC_FLAGS})

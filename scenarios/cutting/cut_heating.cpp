@@ -3,10 +3,12 @@
 namespace rockdem {
 
 CutHeating read_cut_heating(Config& cfg) {
-  return cfg.get_choice("cut.heating", "conduction", {"conduction", "zone"}) == "zone" ? CutHeating::kZone
-                                                                                       : CutHeating::kConduction;
+  const std::string h = cfg.get_choice("cut.heating", "conduction", {"conduction", "dwell", "zone"});
+  return h == "zone" ? CutHeating::kZone : h == "dwell" ? CutHeating::kDwell : CutHeating::kConduction;
 }
 
-const char* cut_heating_name(CutHeating h) { return h == CutHeating::kZone ? "zone" : "conduction"; }
+const char* cut_heating_name(CutHeating h) {
+  return h == CutHeating::kZone ? "zone" : h == CutHeating::kDwell ? "dwell" : "conduction";
+}
 
 }  // namespace rockdem

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "io/log.hpp"
+#include "scenarios/cutting/thermal_strain_steps.hpp"
 
 namespace rockdem {
 
@@ -28,56 +29,17 @@ double heated_zone_temperature(const Vec3& x, std::span<const double> tracks, do
   return s.rock_temperature + (s.tip_temperature - s.rock_temperature) * f;
 }
 
-namespace {
-
-// In-step conduction off for the life of the heating: with thermal.couple_expansion every
-// conduction pass would apply the whole pending strain at once, and over the relaxations'
-// microseconds it would move no heat anyway.
-class CouplingOff {
- public:
-  explicit CouplingOff(Engine& e) : e_(e), every_(e.settings().thermal.couple_every) {
-    if (every_ != 0) e_.set_thermal_coupling(0);
-  }
-  ~CouplingOff() {
-    if (every_ != 0) e_.set_thermal_coupling(every_);
-  }
-  CouplingOff(const CouplingOff&) = delete;
-  CouplingOff& operator=(const CouplingOff&) = delete;
-
- private:
-  Engine& e_;
-  long every_;
-};
-
-long relax(Engine& e, const HeatedZoneSettings& s) {
-  long k = 0;
-  while (k < s.relax_steps) {
-    e.step();
-    ++k;
-    if (k >= s.relax_min && k % 25 == 0 && e.stats().unbalanced_ratio() < s.relax_ratio) break;
-  }
-  return k;
-}
-
-}  // namespace
-
 HeatedZoneOutcome apply_heated_zone(Engine& e, std::span<const double> tracks, double surface,
                                     const HeatedZoneSettings& s) {
-  const CouplingOff coupling(e);
+  const ThermalCouplingPause coupling(e);
   HeatedZoneOutcome out;
   out.diffusion_length = s.diffusion_length();
   const GlobalStats g0 = e.stats();
   ParticleStore& p = e.particles();
   for (std::size_t i = 0; i < p.n_owned; ++i) p.temp[i] = heated_zone_temperature(p.x[i], tracks, surface, s);
-  // The temperatures stay at the field; the strains follow in equal shares of what is left:
-  // 1/n of the pending change, then 1/(n-1) of the rest, ... 1/1. Nothing per ball needs
-  // keeping across the relaxations' migrations: the pending change T - temp_ref is the state.
-  const long n = std::max(1L, s.increments);
-  for (long k = 0; k < n; ++k) {
-    e.apply_thermal_strains(1.0 / static_cast<double>(n - k));
-    out.mech_steps += relax(e, s);
-    ++out.increments;
-  }
+  // The temperatures stay at the field; the strains follow in equal shares of what is left.
+  out.mech_steps = apply_strains_in_steps(e, {s.increments, s.relax_steps, s.relax_min, s.relax_ratio});
+  out.increments = std::max(1L, s.increments);
   const GlobalStats g1 = e.stats();
   out.broken_tension = g1.broken_tension - g0.broken_tension;
   out.broken_shear = g1.broken_shear - g0.broken_shear;

@@ -32,6 +32,11 @@
 #                 (L = 2 sqrt(kappa t_h) = 4.4 mm) before the cut. The zone heats balls (some,
 #                 not all: L is a few balls' depth), none beyond the tip nor below the rock's
 #                 25 C; the cutters conduct nothing during the cut; the cut runs to its end.
+#   dwell       - 1 rank, reading (b): the 600 C cutter rests on the rock for 20 s before the cut,
+#                 conduction only: the heat its wall pipes gave equals the rise of the rock's heat
+#                 content sum M c_v T (to 1e-9: explicit updates, the internal pipes cancel in
+#                 pairs), some balls are heated, none beyond the tip, all within 0.4 block lengths
+#                 of the resting cutter's centre; the cut then runs with the cutter conducting.
 #   restart_stages - 2 ranks, a quick genesis and a short cut, a checkpoint every 500 steps: a
 #                 run stopped (checkpoint.stop_after_writes, exit 75) inside each stage in turn,
 #                 the genesis, the relaxation after bonding, the settling with the top open and the
@@ -153,6 +158,25 @@ print(f"heating {s['heating']}: {z['heated_balls']} of {s['particles']} balls he
 ok = s["heating"] == "zone" and 0 < z["heated_balls"] < s["particles"]
 ok = ok and 298.15 < z["T_max_K"] <= 873.15 and z["T_mean_heated_K"] > 299.15
 ok = ok and s["touching_temperature_max_C"] is None and s["per_cutter"][0]["samples"] > 100
+sys.exit(0 if ok else 1)
+PY
+  ;;
+dwell)
+  "$rockdem" run "$cfg" --set cutter.temperature_C=600 --set 'cut.heating="dwell"' --set cut.dwell_time=20 \
+    -o "$o/dwell" > "$o/dwell.log" 2>&1 || { rc=$?; cat "$o/dwell.log"; fail "exit code $rc"; }
+  python3 - "$o/dwell/summary.json" <<'PY' || fail "the dwell"
+import json, sys
+s = json.load(open(sys.argv[1]))
+d = s["dwell"]
+print(f"heating {s['heating']}: {d['touching_balls']} balls touching, {d['thermal_steps']} thermal steps, "
+      f"{d['heat_in_J']:.6g} J in, heat content +{d['heat_gain_J']:.6g} J; {d['heated_balls']} of {s['particles']} "
+      f"heated, T_max {d['T_max_K'] - 273.15:.1f} C, reach {d['reach_m'] * 1e3:.1f} mm from the cutter's centre at "
+      f"travel {d['travel_m'] * 1e3:.1f} mm; MNF {s['per_cutter'][0]['mean_normal_force_N']:.4g} N")
+ok = s["heating"] == "dwell" and d["touching_balls"] > 0 and d["heat_in_J"] > 0
+ok = ok and abs(d["heat_gain_J"] - d["heat_in_J"]) <= 1e-9 * d["heat_in_J"]  # the heat the walls gave
+ok = ok and 0 < d["heated_balls"] < s["particles"] and 299.15 < d["T_max_K"] <= 873.15
+ok = ok and d["reach_m"] < 0.4 * s["block_m"][0]  # around the resting cutter, not along the block
+ok = ok and s["touching_temperature_max_C"] is not None and s["per_cutter"][0]["samples"] > 100
 sys.exit(0 if ok else 1)
 PY
   ;;
