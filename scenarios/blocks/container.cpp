@@ -4,9 +4,11 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "core/rng.hpp"
+#include "scenarios/blocks/genesis_lattice.hpp"
 
 namespace rockdem {
 
@@ -148,6 +150,41 @@ bool Container::inside(const Vec3& x, double m) const {
   return std::abs(x.x()) <= 0.5 * size_.x() - m && std::abs(x.y()) <= 0.5 * size_.y() - m;
 }
 
+namespace {
+
+// The n-th smallest (hash, site) pair over all ranks, as a selection: each rank holds the hashes
+// of the sites [first, first + h.size()) (the ranks' ranges ascending with the rank), and gets
+// back which of its sites are among the n smallest pairs (hash first, then the site index, as
+// std::nth_element on the pairs would order them). A bisection on the 64-bit hash value: 64
+// collective counts, no rank ever holds another's hashes. Collective.
+std::vector<bool> smallest_sites(const Comm& c, const std::vector<std::uint64_t>& h, long n) {
+  auto count_at_most = [&](std::uint64_t t) {
+    long k = 0;
+    for (std::uint64_t v : h) k += v <= t;
+    return c.sum(k);
+  };
+  std::uint64_t lo = 0, hi = ~std::uint64_t{0};  // the threshold T: the smallest with count(<= T) >= n
+  while (lo < hi) {
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    if (count_at_most(mid) >= n)
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  const std::uint64_t t = lo;
+  long less = 0, equal = 0;
+  for (std::uint64_t v : h) less += v < t, equal += v == t;
+  // Ties at T go to the lowest sites: the ranks below take theirs first.
+  const long need = n - c.sum(less);
+  const long below = c.exscan(equal);
+  std::vector<bool> pick(h.size());
+  long seen = below;
+  for (std::size_t s = 0; s < h.size(); ++s) pick[s] = h[s] < t || (h[s] == t && seen++ < need);
+  return pick;
+}
+
+}  // namespace
+
 double Container::generate(Engine& e, const ParticleSpec& spec, double porosity, std::uint64_t seed) const {
   const double volume = (shape_ == Shape::kCylinder ? std::numbers::pi * 0.25 * size_.x() * size_.x()
                                                     : size_.x() * size_.y()) *
@@ -156,43 +193,42 @@ double Container::generate(Engine& e, const ParticleSpec& spec, double porosity,
   if (n_target < 1) throw std::runtime_error("the container is too small for one particle");
   // Lattice spacing: shrink until enough sites lie inside, half a spacing from every wall.
   double a = std::cbrt(volume / static_cast<double>(n_target));
-  std::vector<std::array<double, 3>> sites;
-  for (int iter = 0; iter < 400 && static_cast<long>(sites.size()) < n_target; ++iter, a *= 0.99) {
-    sites.clear();
+  std::optional<GenesisLattice> lattice;
+  for (int iter = 0; iter < 400 && (!lattice || lattice->sites() < n_target); ++iter, a *= 0.99) {
     const double m = 0.5 * a;
     const Vec3 lo(-0.5 * size_.x() + m, -0.5 * size_.y() + m, m);
     const int nx = static_cast<int>(std::floor((size_.x() - 2 * m) / a)) + 1;
     const int ny = static_cast<int>(std::floor((size_.y() - 2 * m) / a)) + 1;
     const int nz = static_cast<int>(std::floor((size_.z() - 2 * m) / a)) + 1;
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const Vec3 x = lo + a * Vec3(i, j, k);
-          if (inside(x, m * 0.999)) sites.push_back({x.x(), x.y(), x.z()});
-        }
+    lattice.emplace(a, lo, nx, ny, nz, [&](const Vec3& x) { return inside(x, m * 0.999); });
   }
-  if (static_cast<long>(sites.size()) < n_target) throw std::runtime_error("could not place the particles");
-  // Choose n_target sites uniformly at random (smallest hashes), numbered in site order.
-  std::vector<std::pair<std::uint64_t, std::size_t>> order(sites.size());
-  for (std::size_t s = 0; s < sites.size(); ++s) order[s] = {rng::bits(seed, s, 7), s};
-  std::nth_element(order.begin(), order.begin() + (n_target - 1), order.end());
-  std::vector<std::size_t> chosen(static_cast<std::size_t>(n_target));
-  for (long k = 0; k < n_target; ++k) chosen[k] = order[k].second;
-  std::sort(chosen.begin(), chosen.end());
+  if (!lattice || lattice->sites() < n_target) throw std::runtime_error("could not place the particles");
+  // (a has been shrunk once more past the lattice's: the radii and jitter below use that.)
+  // Each rank holds an equal range of the sites and chooses its own among the n_target with the
+  // smallest hashes; a chosen site's gid is its rank among the chosen in site order.
+  const Comm& c = e.comm();
+  const long sites = lattice->sites();
+  const long first = sites * c.rank / c.size, last = sites * (c.rank + 1) / c.size;
+  std::vector<std::uint64_t> hash(static_cast<std::size_t>(last - first));
+  for (long s = first; s < last; ++s) hash[s - first] = rng::bits(seed, static_cast<std::uint64_t>(s), 7);
+  const std::vector<bool> pick = smallest_sites(c, hash, n_target);
+  long mine = 0;
+  for (bool b : pick) mine += b;
+  long g = c.exscan(mine);
   // No two particles overlap: neighbours are a apart and each moves at most sqrt(3) * jitter,
   // so 2 * 0.3 a + 2 * sqrt(3) * 0.05 a = 0.77 a < a.
   const double scale = 0.3 * a / spec.radius_max;
   const double jitter = 0.05 * a;
-  const Comm& c = e.comm();
-  for (long g = 0; g < n_target; ++g) {
-    if (g % c.size != c.rank) continue;
-    const auto& st = sites[chosen[g]];
+  for (long s = first; s < last; ++s) {
+    if (!pick[s - first]) continue;
+    const Vec3 st = lattice->site(s);
     const auto u = static_cast<std::uint64_t>(g);
-    const Vec3 pos(st[0] + jitter * (2 * rng::uniform(seed, u, 1) - 1),
-                   st[1] + jitter * (2 * rng::uniform(seed, u, 2) - 1),
-                   st[2] + jitter * (2 * rng::uniform(seed, u, 3) - 1));
+    const Vec3 pos(st.x() + jitter * (2 * rng::uniform(seed, u, 1) - 1),
+                   st.y() + jitter * (2 * rng::uniform(seed, u, 2) - 1),
+                   st.z() + jitter * (2 * rng::uniform(seed, u, 3) - 1));
     const std::size_t i = e.particles().add_owned(g, pos, scale * spec.radius_of(seed, g), spec.density);
     e.particles().temp[i] = spec.temperature;
+    ++g;
   }
   return scale;
 }

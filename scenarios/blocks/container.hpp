@@ -53,8 +53,10 @@ class Container {
   const std::vector<int>& lateral() const { return lateral_; }
 
   // Fill with particles on a jittered cubic lattice: N = (1 - porosity) V / E[V_ball] sites
-  // chosen at random (by site hash), radii drawn by gid and scaled down so no two overlap.
-  // Each rank adds the gids with gid % size == rank; Engine::initialize moves them.
+  // chosen at random (the N smallest site hashes), radii drawn by gid and scaled down so no two
+  // overlap. In parallel from the start: each rank enumerates an equal share of the sites
+  // (scenarios/blocks/genesis_lattice.hpp) and adds the particles of its own, so no rank holds
+  // the whole model; the same particles on any rank count. Engine::initialize moves them.
   // Returns the radius scale used (radius = true radius * scale).
   double generate(Engine& e, const ParticleSpec& spec, double porosity, std::uint64_t seed) const;
 
