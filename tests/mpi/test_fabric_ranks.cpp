@@ -22,8 +22,6 @@ using namespace rockdem;
 
 namespace {
 
-using rockdem_test::SubComm;
-
 constexpr int kNSide = 7;
 constexpr double kSpacing = 1.0e-3;
 
@@ -50,18 +48,10 @@ std::vector<double> lattice_fabric(const Comm& c) {
 
 TEST_CASE("contact fabric of an axis-aligned lattice, the same on 1, 2 and 3 ranks", "[mpi][fabric]") {
   const Comm w = Comm::world();
-  std::vector<int> ranks = {1};
-  if (w.size > 2) ranks.push_back(2);
-  if (w.size > 1) ranks.push_back(w.size);
-  std::map<int, std::vector<double>> out;
-  for (int k : ranks) {
-    SubComm sc(k);
-    if (!sc.active) continue;
-    out[k] = lattice_fabric(sc.comm);
-  }
+  const auto out = rockdem_test::on_each_rank_count([&](const Comm& c) { return lattice_fabric(c); });
   if (!w.root()) return;
   ContactFabric one;
-  one.sums() = out[1];
+  one.sums() = out.at(1);
   INFO("1 rank: " << one.compressive() << " compressive contacts, mean force " << one.mean_force() << " N");
   REQUIRE(one.compressive() > 100);
   const Eigen::Matrix3d t = one.tensor();
@@ -78,9 +68,9 @@ TEST_CASE("contact fabric of an axis-aligned lattice, the same on 1, 2 and 3 ran
     // with delta their jitter angle (< ~4 degrees): under 0.5 % of their force.
     CHECK(axes > 0.99 * all);
   }
-  for (int k : ranks) {
+  for (const auto& [k, sums] : out) {
     ContactFabric o;
-    o.sums() = out[k];
+    o.sums() = sums;
     INFO(k << " ranks: " << o.compressive() << " compressive contacts");
     CHECK(o.compressive() == one.compressive());
     CHECK(o.tensile() == one.tensile());

@@ -19,8 +19,6 @@ using namespace rockdem;
 
 namespace {
 
-using rockdem_test::SubComm;
-
 struct Made {
   std::vector<std::array<double, 5>> balls;  // gid, x, y, z, r (sorted by gid; root only)
   long most_on_a_rank = 0;
@@ -51,22 +49,13 @@ void check_shape(Container::Shape shape, const Vec3& size, double volume) {
   spec.radius_min = 0.5e-3;
   spec.radius_max = 0.83e-3;
   const Comm w = Comm::world();
-  std::vector<int> ranks = {1};
-  if (w.size > 2) ranks.push_back(2);
-  if (w.size > 1) ranks.push_back(w.size);
-  std::map<int, Made> out;
-  for (int k : ranks) {
-    SubComm sc(k);
-    if (!sc.active) continue;
-    out[k] = make(sc.comm, shape, size, spec);
-  }
+  const auto out = rockdem_test::on_each_rank_count([&](const Comm& c) { return make(c, shape, size, spec); });
   if (!w.root()) return;
-  const Made& one = out[1];
+  const Made& one = out.at(1);
   const long n = std::lround(0.63 * volume / spec.mean_volume());
   REQUIRE(static_cast<long>(one.balls.size()) == n);
   for (long g = 0; g < n; ++g) CHECK(one.balls[g][0] == static_cast<double>(g));  // gids 0..N-1
-  for (int k : ranks) {
-    const Made& o = out[k];
+  for (const auto& [k, o] : out) {
     INFO(k << " ranks: " << o.balls.size() << " balls, at most " << o.most_on_a_rank << " on a rank");
     CHECK(o.balls == one.balls);
     CHECK(o.scale == one.scale);

@@ -18,8 +18,6 @@ using namespace rockdem;
 
 namespace {
 
-using rockdem_test::SubComm;
-
 constexpr int kNSide = 6;
 constexpr double kSpacing = 1.3e-3;
 constexpr double kT0 = 298.15, kTip = 798.15;  // dT = 500 K
@@ -101,17 +99,9 @@ Outcome heat_lattice(const Comm& c) {
 
 TEST_CASE("a free lattice in a uniform heated zone expands by alpha dT on 1, 2 and 3 ranks", "[mpi][heat][cutting]") {
   const Comm w = Comm::world();
-  std::vector<int> ranks = {1};
-  if (w.size > 2) ranks.push_back(2);
-  if (w.size > 1) ranks.push_back(w.size);
-  std::map<int, Outcome> out;
-  for (int k : ranks) {
-    SubComm sc(k);
-    if (!sc.active) continue;
-    out[k] = heat_lattice(sc.comm);
-  }
+  const auto out = rockdem_test::on_each_rank_count([&](const Comm& c) { return heat_lattice(c); });
   if (!w.root()) return;
-  const Outcome& one = out[1];
+  const Outcome& one = out.at(1);
   const double expected = kAlpha * (kTip - kT0);
   INFO("1 rank: " << one.bonds << " bonds, lattice strain " << one.strain << ", ball strain " << one.radius_strain
                   << " (alpha dT = " << expected << "), " << one.zone.heated << " heated, T mean " << one.zone.t_mean
@@ -133,9 +123,8 @@ TEST_CASE("a free lattice in a uniform heated zone expands by alpha dT on 1, 2 a
   // (measured: 4e-5 relative from the compounded growth, 1.2e-3 = 0.45 alpha dT from alpha dT).
   CHECK(one.strain == Approx(compounded).epsilon(1e-3));
   CHECK(one.strain == Approx(expected).epsilon(expected));  // alpha dT to first order
-  for (int k : ranks) {
+  for (const auto& [k, o] : out) {
     if (k == 1) continue;
-    const Outcome& o = out[k];
     INFO(k << " ranks: lattice strain " << o.strain << " (1 rank: " << one.strain << "), broken "
            << o.zone.broken_tension + o.zone.broken_shear);
     CHECK(o.bonds == one.bonds);

@@ -19,8 +19,6 @@ using namespace rockdem;
 
 namespace {
 
-using rockdem_test::SubComm;
-
 constexpr int kNSide = 8;
 constexpr double kSpacing = 1.3e-3;
 
@@ -98,25 +96,16 @@ Outcome heat_lattice(const Comm& c) {
 
 TEST_CASE("heating with the mineral mismatch breaks the same bonds on 1, 2 and 3 ranks", "[mpi][heat][minerals]") {
   const Comm w = Comm::world();
-  std::vector<int> ranks = {1};
-  if (w.size > 2) ranks.push_back(2);
-  if (w.size > 1) ranks.push_back(w.size);
-  std::map<int, Outcome> out;
-  for (int k : ranks) {
-    SubComm sc(k);
-    if (!sc.active) continue;
-    out[k] = heat_lattice(sc.comm);
-  }
+  const auto out = rockdem_test::on_each_rank_count([&](const Comm& c) { return heat_lattice(c); });
   if (!w.root()) return;
-  const Outcome& one = out[1];
+  const Outcome& one = out.at(1);
   REQUIRE(one.radius.size() == static_cast<std::size_t>(kNSide * kNSide * kNSide));
   INFO("1 rank: " << one.broken << " bonds broken, " << one.cement << " lost their cement, " << one.bonds
                   << " intact, mean |Fn| " << one.mean_force << " N");
   CHECK(one.broken > 100);  // the mismatch and the transition break bonds by themselves
   CHECK(one.cement > 0);
-  for (int k : ranks) {
+  for (const auto& [k, o] : out) {
     if (k == 1) continue;
-    const Outcome& o = out[k];
     double dr = 0.0;
     for (const auto& [g, r] : one.radius) dr = std::max(dr, std::abs(r - o.radius.at(g)));
     INFO(k << " ranks: " << o.broken << " broken, " << o.cement << " cement, mean |Fn| " << o.mean_force
