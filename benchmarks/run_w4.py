@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""W4 cutting benchmark (issue 14; benchmarks/README.md): the main job's cut, its throughput at
+"""W4 cutting benchmark (benchmarks/README.md): the main job's cut, its throughput at
 1 and 2 ranks and its phase breakdown, with the cutter meshes' share of the step (the Walls
 phase: every ball-wall contact, the two cutter meshes and the block's six planes) against the
 aim of under 10 %.
