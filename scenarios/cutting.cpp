@@ -270,11 +270,12 @@ Json chips_json(const ChipSummary& c) {
 }
 
 // The cut's breaks (cracks.csv, read back on the root: it holds those before a restart too) in
-// the section; every rank gets the root's result.
+// the section. Only the root's result is complete (the other ranks see no breaks); only the root
+// writes it.
 CrackSection cut_crack_section(const RunContext& ctx, const CrackSectionSettings& cs, double t0) {
   std::vector<CrackPoint> points;
   if (ctx.comm.root()) points = crack_points_since(read_csv((ctx.out / "cracks.csv").string()), t0);
-  return crack_section(points, cs);  // only the root's is written
+  return crack_section(points, cs);
 }
 
 }  // namespace
